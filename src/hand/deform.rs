@@ -1,0 +1,459 @@
+//! The hand: a skin mesh bound to five control sweeps, posed by named DOFs
+//! (paper §Hand Deformation).
+//!
+//! One update: the skeleton articulates to the joint angles → the sweeps are
+//! rebuilt from it → every vertex is rebuilt from its sweeps by Eq. (1) and
+//! blended → normals are recomputed. Everything that does not depend on the
+//! pose (bindings, weights, welding) is computed once when the hand is made.
+
+use glam::Vec3;
+
+use super::binding::{self, Bindings};
+use super::default_hand;
+use super::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
+use super::error::HandError;
+use super::gltf_import;
+use super::mesh::{compute_normals, Mesh, WeldMap};
+use super::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
+use super::sweep::Sweep;
+use crate::geom::Frame;
+
+/// A posable hand.
+#[derive(Debug, Clone)]
+pub struct Hand {
+    rest: Mesh,
+    weld: WeldMap,
+    rig: Rig,
+    limits: [(f32, f32); DOF_COUNT],
+    angles: Pose,
+    sweeps: [Sweep; 5],
+    bindings: Bindings,
+    // Per-update state and output buffers, allocated once.
+    frames: [Frame; BONE_COUNT],
+    joints: [Vec3; JOINT_COUNT],
+    keys: Vec<Frame>,
+    deformed: Vec<Vec3>,
+    scratch: Vec<Vec3>,
+    positions: Vec<f32>,
+    normals: Vec<f32>,
+    joint_positions: Vec<f32>,
+}
+
+impl Hand {
+    #[cfg(any())] // WIP: until default_hand lands
+    /// The project's default hand (see [`default_hand`]) with about
+    /// `resolution` vertices, mirrored for a left hand.
+    pub fn default_hand(side: Side, resolution: u32) -> Result<Hand, HandError> {
+        if !(default_hand::MIN_RESOLUTION..=default_hand::MAX_RESOLUTION).contains(&resolution) {
+            return Err(HandError::InvalidArgument(format!(
+                "resolution {resolution} is outside {}..={} vertices",
+                default_hand::MIN_RESOLUTION,
+                default_hand::MAX_RESOLUTION
+            )));
+        }
+        let (mut mesh, mut joints) = default_hand::generate(resolution);
+        if side == Side::Left {
+            mesh.mirror_x();
+            joints.mirror_x();
+        }
+        Hand::from_mesh(mesh, joints, Some(side))
+    }
+
+    #[cfg(any())] // WIP: until gltf_import lands
+    /// A rigged glTF 2.0 hand from the bytes of a `.glb` file.
+    pub fn from_glb(bytes: &[u8]) -> Result<Hand, HandError> {
+        let imported = gltf_import::import_glb(bytes)?;
+        Hand::from_mesh(imported.mesh, imported.joints, imported.side_hint)
+    }
+
+    /// A hand from a mesh in its rest pose and the rest joint centres.
+    /// `side` is decided from the geometry when `None`.
+    pub fn from_mesh(mesh: Mesh, joints: RestJoints, side: Option<Side>) -> Result<Hand, HandError> {
+        mesh.validate()?;
+        let rig = Rig::new(&joints, side)?;
+        let sweeps = Digit::ALL.map(|d| Sweep::new(&rig, d));
+        let bindings = binding::bind(&mesh.positions, &sweeps);
+        check_is_hand(&mesh, &bindings, &sweeps)?;
+        let mut limits = [(0.0, 0.0); DOF_COUNT];
+        for (i, spec) in DOFS.iter().enumerate() {
+            let (lo, hi) = (spec.min_deg.to_radians(), spec.max_deg.to_radians());
+            // Widen to the modelled rest pose, so `rest` stays reachable.
+            let r = rig.rest_pose[i];
+            limits[i] = (lo.min(r), hi.max(r));
+        }
+        let n = mesh.positions.len();
+        let weld = WeldMap::new(&mesh.positions);
+        let mut hand = Hand {
+            angles: rig.rest_pose,
+            weld,
+            limits,
+            sweeps,
+            bindings,
+            frames: [Frame::IDENTITY; BONE_COUNT],
+            joints: [Vec3::ZERO; JOINT_COUNT],
+            keys: Vec::with_capacity(12),
+            deformed: vec![Vec3::ZERO; n],
+            scratch: vec![Vec3::ZERO; n],
+            positions: vec![0.0; 3 * n],
+            normals: vec![0.0; 3 * n],
+            joint_positions: vec![0.0; 3 * JOINT_COUNT],
+            rig,
+            rest: mesh,
+        };
+        hand.update();
+        Ok(hand)
+    }
+
+    /// Which hand.
+    #[must_use]
+    pub fn side(&self) -> Side {
+        self.rig.side
+    }
+
+    /// The mesh in its rest pose, as given.
+    #[must_use]
+    pub fn rest_mesh(&self) -> &Mesh {
+        &self.rest
+    }
+
+    /// The skeleton.
+    #[must_use]
+    pub fn rig(&self) -> &Rig {
+        &self.rig
+    }
+
+    /// The five sweeps, thumb first, in their current pose.
+    #[must_use]
+    pub fn sweeps(&self) -> &[Sweep; 5] {
+        &self.sweeps
+    }
+
+    /// The vertex bindings.
+    #[must_use]
+    pub fn bindings(&self) -> &Bindings {
+        &self.bindings
+    }
+
+    /// Number of vertices.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.rest.positions.len()
+    }
+
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.rest.indices.len() / 3
+    }
+
+    /// Triangle indices, three a triangle.
+    #[must_use]
+    pub fn indices(&self) -> &[u32] {
+        &self.rest.indices
+    }
+
+    /// Deformed positions after the last [`Hand::update`]: x, y, z a vertex.
+    #[must_use]
+    pub fn positions(&self) -> &[f32] {
+        &self.positions
+    }
+
+    /// Deformed positions as vectors.
+    #[must_use]
+    pub fn deformed(&self) -> &[Vec3] {
+        &self.deformed
+    }
+
+    /// Unit normals after the last [`Hand::update`]: x, y, z a vertex.
+    #[must_use]
+    pub fn normals(&self) -> &[f32] {
+        &self.normals
+    }
+
+    /// Posed joint centres after the last update, 25 × (x, y, z) in the
+    /// order of [`super::JointId`].
+    #[must_use]
+    pub fn joint_positions(&self) -> &[f32] {
+        &self.joint_positions
+    }
+
+    /// Every DOF name, in a fixed order.
+    #[must_use]
+    pub fn dof_names() -> impl Iterator<Item = &'static str> {
+        DOFS.iter().map(|d| d.name)
+    }
+
+    fn dof(name: &str) -> Result<usize, HandError> {
+        dof::dof_index(name).ok_or_else(|| HandError::UnknownName {
+            kind: "DOF",
+            name: name.to_string(),
+            hint: "names look like \"index.mcp.flex\"; see dofNames()".into(),
+        })
+    }
+
+    /// The current angle of a DOF, radians.
+    pub fn angle(&self, name: &str) -> Result<f32, HandError> {
+        Ok(self.angles[Hand::dof(name)?])
+    }
+
+    /// All current angles, in the order of [`Hand::dof_names`].
+    #[must_use]
+    pub fn angles(&self) -> &Pose {
+        &self.angles
+    }
+
+    /// The `(min, max)` limits of a DOF, radians.
+    pub fn limits(&self, name: &str) -> Result<(f32, f32), HandError> {
+        Ok(self.limits[Hand::dof(name)?])
+    }
+
+    /// Sets a DOF, clamped to its limits; returns the value set. Takes
+    /// effect at the next [`Hand::update`]. NaN and infinities are refused.
+    pub fn set_angle(&mut self, name: &str, radians: f32) -> Result<f32, HandError> {
+        let i = Hand::dof(name)?;
+        if !radians.is_finite() {
+            return Err(HandError::NotFinite(format!("angle {radians} for {name}")));
+        }
+        let (lo, hi) = self.limits[i];
+        self.angles[i] = radians.clamp(lo, hi);
+        Ok(self.angles[i])
+    }
+
+    /// Sets every angle at once (clamped); refuses the whole pose, leaving
+    /// the hand as it was, if any value is not finite.
+    pub fn set_angles(&mut self, pose: &Pose) -> Result<(), HandError> {
+        if let Some(i) = pose.iter().position(|a| !a.is_finite()) {
+            return Err(HandError::NotFinite(format!("angle {} for {}", pose[i], DOFS[i].name)));
+        }
+        for (i, &a) in pose.iter().enumerate() {
+            self.angles[i] = a.clamp(self.limits[i].0, self.limits[i].1);
+        }
+        Ok(())
+    }
+
+    /// The names of the presets.
+    #[must_use]
+    pub fn preset_names() -> &'static [&'static str] {
+        &PRESET_NAMES
+    }
+
+    /// The angles of a preset on this hand (clamped to its limits).
+    pub fn preset(&self, name: &str) -> Result<Pose, HandError> {
+        if name == "rest" {
+            return Ok(self.rig.rest_pose);
+        }
+        let table = dof::preset_degrees(name).ok_or_else(|| HandError::UnknownName {
+            kind: "preset",
+            name: name.to_string(),
+            hint: format!("presets are {}", PRESET_NAMES.join(", ")),
+        })?;
+        let mut pose = [0.0; DOF_COUNT];
+        for (dof_name, deg) in table {
+            let i = dof::dof_index(dof_name).expect("preset tables name real DOFs");
+            pose[i] = deg.to_radians();
+        }
+        for (i, a) in pose.iter_mut().enumerate() {
+            *a = a.clamp(self.limits[i].0, self.limits[i].1);
+        }
+        Ok(pose)
+    }
+
+    /// Sets every angle to a preset's.
+    pub fn set_preset(&mut self, name: &str) -> Result<(), HandError> {
+        self.angles = self.preset(name)?;
+        Ok(())
+    }
+
+    /// Deforms the mesh to the current angles: skeleton → sweeps → Eq. (1)
+    /// and blending → normals. Allocates nothing.
+    pub fn update(&mut self) {
+        self.rig.pose(&self.angles, &mut self.frames, &mut self.joints);
+        for s in &mut self.sweeps {
+            s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
+        }
+        binding::reconstruct(&self.bindings, &self.sweeps, &mut self.deformed);
+        for (o, p) in self.positions.chunks_exact_mut(3).zip(&self.deformed) {
+            o.copy_from_slice(&p.to_array());
+        }
+        compute_normals(&self.deformed, &self.rest.indices, &self.weld, &mut self.scratch, &mut self.normals);
+        for (o, p) in self.joint_positions.chunks_exact_mut(3).zip(&self.joints) {
+            o.copy_from_slice(&p.to_array());
+        }
+    }
+}
+
+/// Refuses meshes that are not hands: every digit must own skin of its own
+/// and most of the skin must lie near the skeleton.
+fn check_is_hand(mesh: &Mesh, bindings: &Bindings, sweeps: &[Sweep; 5]) -> Result<(), HandError> {
+    let n = mesh.positions.len();
+    let (lo, hi) = mesh.bounds();
+    let size = (hi - lo).length();
+    let reach: f32 = sweeps
+        .iter()
+        .map(|s| {
+            let o = s.key_origins();
+            o.windows(2).map(|w| (w[1] - w[0]).length()).sum::<f32>()
+        })
+        .fold(0.0, f32::max);
+    if size > 4.0 * reach || size < 0.25 * reach {
+        return Err(HandError::NotAHand(format!(
+            "the mesh is {size:.3} across but the skeleton reaches {reach:.3}: they do not fit each other"
+        )));
+    }
+    for d in Digit::ALL {
+        let s = &sweeps[d.index()];
+        let t_mcp = s.joint_param(1);
+        let own = (0..n)
+            .filter(|&v| bindings.primary[v] == d)
+            .filter(|&v| bindings.of(v).iter().any(|b| b.sweep as usize == d.index() && b.t() > t_mcp))
+            .count();
+        if (own as f32) < 0.01 * n as f32 {
+            return Err(HandError::NotAHand(format!(
+                "almost no skin surrounds the bones of the {} ({own} of {n} vertices)",
+                d.name()
+            )));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::synthetic;
+
+    fn hand() -> Hand {
+        let j = synthetic::joints();
+        Hand::from_mesh(synthetic::mesh(&j), j, None).expect("synthetic hand binds")
+    }
+
+    fn max_err(a: &[f32], b: &[f32]) -> f32 {
+        a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
+    }
+
+    #[test]
+    fn side_is_found_from_the_geometry() {
+        let h = hand();
+        assert_eq!(h.side(), Side::Right);
+        let mut j = synthetic::joints();
+        let mut m = synthetic::mesh(&j);
+        j.mirror_x();
+        m.mirror_x();
+        assert_eq!(Hand::from_mesh(m, j, None).unwrap().side(), Side::Left);
+    }
+
+    #[test]
+    fn rest_gives_the_mesh_back() {
+        let mut h = hand();
+        let rest: Vec<f32> = h.rest_mesh().positions.iter().flat_map(|p| p.to_array()).collect();
+        assert!(max_err(h.positions(), &rest) < 1e-6, "{}", max_err(h.positions(), &rest));
+        h.set_preset("fist").unwrap();
+        h.update();
+        assert!(max_err(h.positions(), &rest) > 0.01);
+        h.set_preset("rest").unwrap();
+        h.update();
+        assert!(max_err(h.positions(), &rest) < 1e-6);
+    }
+
+    #[test]
+    fn rest_pose_of_the_synthetic_hand_is_near_flat() {
+        let h = hand();
+        for (i, spec) in DOFS.iter().enumerate() {
+            let a = h.rig().rest_pose[i].to_degrees();
+            if spec.digit != Digit::Thumb {
+                assert!(a.abs() < 12.0, "{} rests at {a}°", spec.name);
+            }
+        }
+    }
+
+    #[test]
+    fn flexing_closes_toward_the_palm() {
+        for side in [Side::Right, Side::Left] {
+            let mut j = synthetic::joints();
+            let mut m = synthetic::mesh(&j);
+            if side == Side::Left {
+                j.mirror_x();
+                m.mirror_x();
+            }
+            let mut h = Hand::from_mesh(m, j, Some(side)).unwrap();
+            let palm = h.rig().hand.z_axis();
+            let tip0 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
+            h.set_angle("index.mcp.flex", 1.2).unwrap();
+            h.update();
+            let tip1 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
+            assert!((tip1 - tip0).dot(palm) > 0.03, "{side:?}: index tip moved {}", tip1 - tip0);
+            // Abduction spreads the index away from the middle finger (toward the thumb).
+            h.set_preset("flat").unwrap();
+            h.set_angle("index.mcp.abd", 0.3).unwrap();
+            h.update();
+            let tip2 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
+            let thumb_side = (h.rig().rest_joints.get(super::super::JointId::ThumbCmc) - h.rig().hand.origin).dot(h.rig().hand.x_axis()).signum();
+            h.set_angle("index.mcp.abd", 0.0).unwrap();
+            h.update();
+            let tip3 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
+            assert!((tip2 - tip3).dot(h.rig().hand.x_axis()) * thumb_side > 0.005, "{side:?}");
+        }
+    }
+
+    #[test]
+    fn moving_one_finger_leaves_the_others() {
+        let mut h = hand();
+        let before = h.positions().to_vec();
+        let t_mcp: Vec<f32> = h.sweeps().iter().map(|s| s.joint_param(1)).collect();
+        h.set_angle("middle.mcp.flex", 1.4).unwrap();
+        h.set_angle("middle.pip.flex", 1.5).unwrap();
+        h.update();
+        let after = h.positions();
+        let mut moved_middle = 0;
+        for v in 0..h.vertex_count() {
+            let bs = h.bindings().of(v);
+            let d = (Vec3::from_slice(&after[3 * v..]) - Vec3::from_slice(&before[3 * v..])).length();
+            let primary = h.bindings().primary[v];
+            let beyond = bs.iter().any(|b| b.sweep as usize == primary.index() && b.t() > t_mcp[primary.index()] + 0.05);
+            if primary != Digit::Middle && beyond {
+                assert!(d == 0.0, "vertex {v} of {primary:?} moved {d}");
+            }
+            if primary == Digit::Middle && d > 0.005 {
+                moved_middle += 1;
+            }
+        }
+        assert!(moved_middle > 100);
+    }
+
+    #[test]
+    fn small_angle_changes_move_vertices_a_little() {
+        let mut h = hand();
+        h.set_preset("relaxed").unwrap();
+        h.update();
+        let a = h.positions().to_vec();
+        for name in Hand::dof_names() {
+            let v = h.angle(name).unwrap();
+            let (lo, hi) = h.limits(name).unwrap();
+            let step = if v + 1e-3 <= hi { 1e-3 } else { -1e-3 };
+            assert!(v + step >= lo);
+            h.set_angle(name, v + step).unwrap();
+            h.update();
+            // 1 mrad at up to ~0.2 m from a joint moves skin ≤ 0.2 mm.
+            let e = max_err(h.positions(), &a);
+            assert!(e < 4e-4, "{name}: {e}");
+            h.set_angle(name, v).unwrap();
+        }
+    }
+
+    #[test]
+    fn every_preset_is_finite_and_bad_input_is_refused() {
+        let mut h = hand();
+        for p in Hand::preset_names() {
+            h.set_preset(p).unwrap();
+            h.update();
+            assert!(h.positions().iter().all(|x| x.is_finite()), "{p}");
+            assert!(h.normals().iter().all(|x| x.is_finite()), "{p}");
+        }
+        let before = *h.angles();
+        assert!(h.set_angle("index.mcp.flex", f32::NAN).unwrap_err().to_string().contains("finite"));
+        assert!(h.set_angle("index.knuckle.flex", 0.1).unwrap_err().to_string().contains("index.knuckle.flex"));
+        assert!(h.set_preset("karate").unwrap_err().to_string().contains("karate"));
+        assert_eq!(&before, h.angles());
+        assert_eq!(h.set_angle("index.pip.flex", 10.0).unwrap(), h.limits("index.pip.flex").unwrap().1);
+    }
+}

@@ -1,0 +1,239 @@
+//! Triangle meshes: the skin the sweeps deform.
+//!
+//! Vertices are kept exactly as the input has them (same order, UV seams kept
+//! as duplicated vertices); [`WeldMap`] groups vertices that share a position
+//! so that normals are smooth across seams.
+
+use glam::{Vec2, Vec3};
+
+use super::error::HandError;
+use super::skeleton::JOINT_COUNT;
+
+/// Per-vertex skin weights from the input file (up to four influences),
+/// with joints numbered as [`super::skeleton::JointId`]. Used by the skinning
+/// baselines; the sweep deformation does not need them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SkinWeights {
+    /// Four joint indices per vertex, each `< JOINT_COUNT`.
+    pub joints: Vec<[u8; 4]>,
+    /// Four weights per vertex, summing to 1.
+    pub weights: Vec<[f32; 4]>,
+}
+
+/// A triangle mesh in metres.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Triangle corner indices, three per triangle, counter-clockwise seen
+    /// from outside.
+    pub indices: Vec<u32>,
+    /// Texture coordinates, when the input had them.
+    pub uvs: Option<Vec<Vec2>>,
+    /// Skin weights, when the input had them.
+    pub skin: Option<SkinWeights>,
+}
+
+impl Mesh {
+    /// Number of vertices.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Checks the mesh is usable: at least one triangle, indices in range,
+    /// finite positions, attribute arrays of the vertex count.
+    pub fn validate(&self) -> Result<(), HandError> {
+        let n = self.positions.len();
+        if n == 0 || self.indices.len() < 3 {
+            return Err(HandError::NoMesh("the mesh has no triangles".into()));
+        }
+        if self.indices.len() % 3 != 0 {
+            return Err(HandError::InvalidGlb(format!(
+                "index count {} is not a multiple of 3",
+                self.indices.len()
+            )));
+        }
+        if let Some(bad) = self.indices.iter().find(|&&i| i as usize >= n) {
+            return Err(HandError::InvalidGlb(format!(
+                "triangle index {bad} is out of range for {n} vertices"
+            )));
+        }
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(HandError::NotFinite(format!("vertex {i} has position {}", self.positions[i])));
+        }
+        if let Some(uv) = &self.uvs {
+            if uv.len() != n {
+                return Err(HandError::InvalidGlb(format!("{} texture coordinates for {n} vertices", uv.len())));
+            }
+        }
+        if let Some(s) = &self.skin {
+            if s.joints.len() != n || s.weights.len() != n {
+                return Err(HandError::InvalidGlb(format!(
+                    "{} skin joints and {} weights for {n} vertices",
+                    s.joints.len(),
+                    s.weights.len()
+                )));
+            }
+            if s.joints.iter().flatten().any(|&j| j as usize >= JOINT_COUNT) {
+                return Err(HandError::InvalidGlb("skin joint index out of range".into()));
+            }
+        }
+        Ok(())
+    }
+
+    /// Mirrors the mesh through the plane x = 0 (right hand ↔ left hand),
+    /// flipping the triangle winding so faces still point outward.
+    pub fn mirror_x(&mut self) {
+        for p in &mut self.positions {
+            p.x = -p.x;
+        }
+        for tri in self.indices.chunks_exact_mut(3) {
+            tri.swap(1, 2);
+        }
+    }
+
+    /// Axis-aligned bounds `(min, max)`.
+    #[must_use]
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        self.positions.iter().fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        })
+    }
+}
+
+/// Groups of vertices that share one position (UV seams), so that smooth
+/// normals can be accumulated across them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WeldMap {
+    /// For each vertex, the index of the first vertex with the same position.
+    pub canonical: Vec<u32>,
+}
+
+impl WeldMap {
+    /// Builds the map by exact position equality (seams in exported meshes
+    /// duplicate positions bit for bit).
+    #[must_use]
+    pub fn new(positions: &[Vec3]) -> Self {
+        let mut order: Vec<u32> = (0..positions.len() as u32).collect();
+        let key = |i: u32| {
+            let p = positions[i as usize];
+            (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
+        };
+        order.sort_unstable_by_key(|&i| (key(i), i));
+        let mut canonical = vec![0u32; positions.len()];
+        let mut start = 0;
+        while start < order.len() {
+            let k = key(order[start]);
+            let mut end = start + 1;
+            while end < order.len() && key(order[end]) == k {
+                end += 1;
+            }
+            let first = order[start];
+            for &i in &order[start..end] {
+                canonical[i as usize] = first;
+            }
+            start = end;
+        }
+        Self { canonical }
+    }
+
+    /// True when no two vertices share a position.
+    #[must_use]
+    pub fn is_identity(&self) -> bool {
+        self.canonical.iter().enumerate().all(|(i, &c)| c as usize == i)
+    }
+}
+
+/// Area-weighted smooth vertex normals of `positions`, written into `out`
+/// (three floats a vertex). Vertices that share a position (per `weld`) get
+/// the same normal. Allocates nothing: `scratch` must hold one `Vec3` a
+/// vertex.
+pub fn compute_normals(positions: &[Vec3], indices: &[u32], weld: &WeldMap, scratch: &mut [Vec3], out: &mut [f32]) {
+    debug_assert_eq!(scratch.len(), positions.len());
+    debug_assert_eq!(out.len(), positions.len() * 3);
+    scratch.fill(Vec3::ZERO);
+    let c = &weld.canonical;
+    for tri in indices.chunks_exact(3) {
+        let (a, b, d) = (tri[0] as usize, tri[1] as usize, tri[2] as usize);
+        // The cross product's length is twice the area: area weighting for free.
+        let n = (positions[b] - positions[a]).cross(positions[d] - positions[a]);
+        scratch[c[a] as usize] += n;
+        scratch[c[b] as usize] += n;
+        scratch[c[d] as usize] += n;
+    }
+    for (i, o) in out.chunks_exact_mut(3).enumerate() {
+        let n = scratch[c[i] as usize].normalize_or(Vec3::Y);
+        o.copy_from_slice(&n.to_array());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tetra() -> Mesh {
+        Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],
+            indices: vec![0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn normals_point_outward_on_a_tetrahedron() {
+        let m = tetra();
+        let weld = WeldMap::new(&m.positions);
+        let mut scratch = vec![Vec3::ZERO; 4];
+        let mut out = vec![0.0; 12];
+        compute_normals(&m.positions, &m.indices, &weld, &mut scratch, &mut out);
+        let centre = Vec3::splat(0.25);
+        for i in 0..4 {
+            let n = Vec3::from_slice(&out[i * 3..]);
+            assert!((n.length() - 1.0).abs() < 1e-6);
+            assert!(n.dot(m.positions[i] - centre) > 0.0, "vertex {i} normal {n} points inward");
+        }
+    }
+
+    #[test]
+    fn weld_groups_equal_positions() {
+        let w = WeldMap::new(&[Vec3::ONE, Vec3::ZERO, Vec3::ONE, Vec3::ZERO]);
+        assert_eq!(w.canonical, vec![0, 1, 0, 1]);
+        assert!(!w.is_identity());
+        assert!(WeldMap::new(&[Vec3::ONE, Vec3::ZERO]).is_identity());
+    }
+
+    #[test]
+    fn mirror_keeps_normals_outward() {
+        let mut m = tetra();
+        m.mirror_x();
+        let weld = WeldMap::new(&m.positions);
+        let mut scratch = vec![Vec3::ZERO; 4];
+        let mut out = vec![0.0; 12];
+        compute_normals(&m.positions, &m.indices, &weld, &mut scratch, &mut out);
+        let centre = Vec3::new(-0.25, 0.25, 0.25);
+        for i in 0..4 {
+            let n = Vec3::from_slice(&out[i * 3..]);
+            assert!(n.dot(m.positions[i] - centre) > 0.0);
+        }
+    }
+
+    #[test]
+    fn validate_names_the_problem() {
+        let mut m = tetra();
+        m.indices.push(9);
+        m.indices.push(0);
+        m.indices.push(1);
+        let e = m.validate().unwrap_err().to_string();
+        assert!(e.contains("index 9"), "{e}");
+        let mut m = tetra();
+        m.positions[2].y = f32::NAN;
+        assert!(m.validate().unwrap_err().to_string().contains("vertex 2"));
+    }
+}

@@ -1,0 +1,29 @@
+//! The paper, one module per section.
+//!
+//! - [`mesh`]: triangle meshes, welding and normals.
+//! - [`skeleton`]: the simplified hand skeleton (CMC, MCP, IP, PIP, DIP) and
+//!   its rest pose.
+//! - [`dof`]: degrees of freedom, anatomical limits and presets.
+//! - [`sweep`]: the five control sweeps (§Control Sweeps).
+//! - [`binding`]: binding vertices to sweeps and blending weights
+//!   (§Binding the Mesh Vertices, §Blending Sweeps).
+//! - [`deform`]: the [`Hand`] that ties it together and deforms every update.
+//! - [`default_hand`]: the project's own procedurally generated hand.
+//! - [`gltf_import`]: rigged glTF 2.0 hands.
+
+pub mod binding;
+pub mod default_hand;
+pub mod deform;
+pub mod dof;
+pub mod error;
+pub mod gltf_import;
+pub mod mesh;
+pub mod skeleton;
+pub mod sweep;
+#[cfg(test)]
+pub(crate) mod synthetic;
+
+pub use deform::Hand;
+pub use error::HandError;
+pub use mesh::Mesh;
+pub use skeleton::{Digit, JointId, RestJoints, Side};

@@ -1,0 +1,202 @@
+//! Control sweeps (paper §Control Sweeps).
+//!
+//! A sweep is a moving frame from the wrist to a digit's tip. Its trajectory
+//! `T(t)` is a cubic B-spline interpolating the origins of its key frames, and
+//! its orientation `Q(t)` interpolates the key frames' unit quaternions (the
+//! paper's linear interpolation by default). Key frames sit at every joint
+//! (orientation halfway between the two bones), with an extra frame just
+//! before and just after each knuckle so the orientation turns smoothly over
+//! it: 12 a finger (wrist, CMC, and 3 around each of MCP, PIP, DIP, tip) and
+//! 9 for the thumb (wrist, CMC, 3 around MCP and IP, tip).
+//!
+//! The parameter `t ∈ [0, 1]` is the chord length of the *rest* key origins
+//! and stays fixed as the pose changes, so a vertex bound at `t` stays at the
+//! same place along its bone.
+//!
+//! Sweep-local axes follow Eq. (1): the cross-sectional plane is spanned by
+//! the local `x` (toward the palm) and `y` (across the digit), and `z` runs
+//! along the sweep.
+//!
+//! For speed every sweep is tabulated each update at [`SAMPLES`] uniform
+//! values of `t` (origin and rotation matrix); a vertex is rebuilt from the
+//! two samples around its `t`, blended linearly. Binding uses the same table,
+//! so the rest pose gives the mesh back exactly.
+
+use glam::{Mat3, Quat, Vec3};
+
+use super::skeleton::{Digit, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
+use crate::geom::{CubicBSpline, Frame, InterpolationMatrix, QuatCurve, QuatInterpolation};
+
+/// Samples per sweep in the frame table.
+pub const SAMPLES: usize = 256;
+
+/// Sweep-local axes expressed in a bone frame: sweep `x` = bone `z` (palm
+/// side), sweep `y` = bone `x`, sweep `z` = bone `y` (along the bone).
+fn bone_to_sweep() -> Quat {
+    Quat::from_mat3(&Mat3::from_cols(Vec3::Z, Vec3::X, Vec3::Y))
+}
+
+/// How far before and after a knuckle the extra key frames sit, as a
+/// fraction of the shorter adjacent bone.
+const KNUCKLE_SPREAD: f32 = 0.25;
+
+/// A tabulated sweep: origin and rotation at [`SAMPLES`] uniform `t`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepTable {
+    /// `T(tᵢ)`.
+    pub origin: Vec<Vec3>,
+    /// `R(tᵢ)` as a matrix (columns: cross-section x, y, sweep direction).
+    pub rotation: Vec<Mat3>,
+}
+
+impl SweepTable {
+    fn new() -> Self {
+        Self { origin: vec![Vec3::ZERO; SAMPLES], rotation: vec![Mat3::IDENTITY; SAMPLES] }
+    }
+
+    /// The frame at sample `i` blended toward sample `i + 1` by `f`.
+    #[must_use]
+    #[inline]
+    pub fn frame(&self, i: usize, f: f32) -> (Mat3, Vec3) {
+        let (m0, m1) = (self.rotation[i], self.rotation[i + 1]);
+        let m = Mat3::from_cols(
+            m0.x_axis + (m1.x_axis - m0.x_axis) * f,
+            m0.y_axis + (m1.y_axis - m0.y_axis) * f,
+            m0.z_axis + (m1.z_axis - m0.z_axis) * f,
+        );
+        (m, self.origin[i].lerp(self.origin[i + 1], f))
+    }
+
+    /// Parameter `t` of sample `i` plus fraction `f`.
+    #[must_use]
+    pub fn t_of(i: usize, f: f32) -> f32 {
+        (i as f32 + f) / (SAMPLES - 1) as f32
+    }
+}
+
+/// One control sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// Its digit.
+    pub digit: Digit,
+    matrix: InterpolationMatrix,
+    origins: Vec<Vec3>,
+    rotations: Vec<Quat>,
+    trajectory: CubicBSpline<Vec3>,
+    orientation: QuatCurve,
+    /// The tabulated frames of the current pose.
+    pub table: SweepTable,
+    /// Index of the key frame at each of the digit's joints (CMC, MCP, …, tip).
+    pub joint_keys: Vec<usize>,
+}
+
+/// Key frames of one digit for the given bone frames and joint positions.
+fn key_frames(rig: &Rig, digit: Digit, frames: &[Frame; BONE_COUNT], joints: &[Vec3; JOINT_COUNT], out: &mut Vec<Frame>) {
+    out.clear();
+    let b0 = BONE_START[digit.index()];
+    let js = digit.joints();
+    let nb = js.len() - 1;
+    let c = bone_to_sweep();
+    let hand = rig.hand.rotation * c;
+    let bone = |k: usize| frames[b0 + k].rotation * c;
+    let len = |k: usize| rig.bones[b0 + k].length;
+    let pos = |k: usize| joints[js[k].index()];
+    // The wrist frame: where the CMC sits on the wrist itself, step back.
+    let wrist = rig.hand.origin;
+    let start = if (pos(0) - wrist).length() < 0.1 * len(0) {
+        pos(0) - frames[b0].y_axis() * (0.3 * len(0))
+    } else {
+        wrist
+    };
+    out.push(Frame::new(hand, start));
+    out.push(Frame::new(hand.slerp(bone(0), 0.5), pos(0)));
+    for k in 1..nb {
+        let spread = KNUCKLE_SPREAD * len(k - 1).min(len(k));
+        out.push(Frame::new(bone(k - 1), pos(k) - frames[b0 + k - 1].y_axis() * spread));
+        out.push(Frame::new(bone(k - 1).slerp(bone(k), 0.5), pos(k)));
+        out.push(Frame::new(bone(k), pos(k) + frames[b0 + k].y_axis() * spread));
+    }
+    out.push(Frame::new(bone(nb - 1), pos(nb)));
+}
+
+impl Sweep {
+    /// Builds the sweep of `digit` at the rig's rest pose.
+    #[must_use]
+    pub fn new(rig: &Rig, digit: Digit) -> Sweep {
+        let mut frames = [Frame::IDENTITY; BONE_COUNT];
+        let mut joints = [Vec3::ZERO; JOINT_COUNT];
+        rig.pose(&rig.rest_pose, &mut frames, &mut joints);
+        let mut keys = Vec::new();
+        key_frames(rig, digit, &frames, &joints, &mut keys);
+        let origins: Vec<Vec3> = keys.iter().map(|k| k.origin).collect();
+        let rotations: Vec<Quat> = keys.iter().map(|k| k.rotation).collect();
+        let matrix = InterpolationMatrix::chord_length(&origins);
+        let trajectory = CubicBSpline::interpolate_with(&matrix, &origins);
+        let orientation = QuatCurve::new(matrix.params(), &rotations, QuatInterpolation::Linear);
+        let nb = digit.joints().len() - 1;
+        // Keys: 0 wrist, 1 CMC, then (before, at, after) each inner joint, tip.
+        let mut joint_keys = vec![1];
+        joint_keys.extend((1..nb).map(|k| 3 * k));
+        joint_keys.push(keys.len() - 1);
+        let mut sweep =
+            Sweep { digit, matrix, origins, rotations, trajectory, orientation, table: SweepTable::new(), joint_keys };
+        sweep.tabulate();
+        sweep
+    }
+
+    /// Number of key frames (12 a finger, 9 the thumb).
+    #[must_use]
+    pub fn key_count(&self) -> usize {
+        self.origins.len()
+    }
+
+    /// The parameter `t` of each key frame.
+    #[must_use]
+    pub fn key_params(&self) -> &[f32] {
+        self.matrix.params()
+    }
+
+    /// The current key frames' origins.
+    #[must_use]
+    pub fn key_origins(&self) -> &[Vec3] {
+        &self.origins
+    }
+
+    /// The current key frames' orientations.
+    #[must_use]
+    pub fn key_rotations(&self) -> &[Quat] {
+        &self.rotations
+    }
+
+    /// The parameter `t` of the digit's joint `k` (0 = CMC, last = tip).
+    #[must_use]
+    pub fn joint_param(&self, k: usize) -> f32 {
+        self.matrix.params()[self.joint_keys[k]]
+    }
+
+    /// `T(t)` and `Q(t)` evaluated exactly (not from the table).
+    #[must_use]
+    pub fn eval(&self, t: f32) -> Frame {
+        Frame::new(self.orientation.eval(t), self.trajectory.eval(t))
+    }
+
+    /// Rebuilds the sweep for posed bone frames and joints. Allocates nothing.
+    pub fn update(&mut self, rig: &Rig, frames: &[Frame; BONE_COUNT], joints: &[Vec3; JOINT_COUNT], keys: &mut Vec<Frame>) {
+        key_frames(rig, self.digit, frames, joints, keys);
+        for (i, k) in keys.iter().enumerate() {
+            self.origins[i] = k.origin;
+            self.rotations[i] = k.rotation;
+        }
+        self.trajectory.update(&self.matrix, &self.origins);
+        self.orientation.update(&self.rotations);
+        self.tabulate();
+    }
+
+    fn tabulate(&mut self) {
+        for i in 0..SAMPLES {
+            let t = SweepTable::t_of(i, 0.0);
+            self.table.origin[i] = self.trajectory.eval(t);
+            self.table.rotation[i] = Mat3::from_quat(self.orientation.eval(t));
+        }
+    }
+}

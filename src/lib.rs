@@ -1,0 +1,27 @@
+//! # sweephand
+//!
+//! Realistic, real-time deformation of a human hand mesh after
+//! *Realistic human hand deformation* (Lee, Yoon, Kim 2006): five control
+//! sweeps follow a simplified skeleton, every skin vertex is bound to the
+//! sweeps by `(t, θ, d)` and rebuilt by the paper's Eq. (1), and palm and back
+//! vertices blend several sweeps.
+//!
+//! Layers, arrows pointing one way:
+//!
+//! ```text
+//! api (wasm-bindgen)  ──►  hand (the paper)  ──►  geom (general geometry)
+//! ```
+//!
+//! - [`geom`]: B-spline curves, quaternion curves, rigid frames. Knows nothing
+//!   about hands.
+//! - [`hand`]: skeleton and pose, sweeps, binding, blending, mesh import and
+//!   the default hand. Plain Rust, tested and benchmarked natively.
+//! - `api`: the thin wasm-bindgen layer used from JavaScript (wasm32 only).
+//!
+//! Units are metres and radians; coordinates are right-handed with +Y up.
+
+pub mod geom;
+pub mod hand;
+
+#[cfg(target_arch = "wasm32")]
+mod api;
