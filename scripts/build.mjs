@@ -5,7 +5,8 @@
 //        --out-dir pkg --out-name sweephand_wasm
 //   2. replaces wasm-pack's pkg/package.json with the package's own
 //      (version from Cargo.toml, one exports map for browsers and Node)
-//   3. copies the entry points from js/ (index.js, node.js, index.d.ts)
+//   3. copies the entry points from js/ (index.js, node.js, index.d.ts) and
+//      the package's README.md
 //   4. removes wasm-pack's pkg/.gitignore, so `npm pack` keeps the files
 //
 // Flags: --dev builds without --release (faster, bigger, slower at run time).
@@ -92,11 +93,9 @@ function main(argv) {
   const pkg = packageJson(cargoPackage());
   writeFileSync(join(PKG, 'package.json'), JSON.stringify(pkg, null, 2) + '\n');
   for (const f of ENTRY_FILES) copyFileSync(join(ROOT, 'js', f), join(PKG, f));
+  // The package's own README (for its users), not the repository's (for developers).
+  copyFileSync(join(ROOT, 'js', 'README.md'), join(PKG, 'README.md'));
   rmSync(join(PKG, '.gitignore'), { force: true });
-  if (!existsSync(join(PKG, 'README.md'))) {
-    pkg.files = pkg.files.filter((f) => f !== 'README.md');
-    writeFileSync(join(PKG, 'package.json'), JSON.stringify(pkg, null, 2) + '\n');
-  }
 
   const wasmKiB = statSync(join(PKG, `${OUT_NAME}_bg.wasm`)).size / 1024;
   console.log(

@@ -25,3 +25,10 @@ pub mod hand;
 
 #[cfg(target_arch = "wasm32")]
 mod api;
+
+/// The JS API types, for the wasm test suite in `tests/wasm.rs`.
+#[cfg(target_arch = "wasm32")]
+#[doc(hidden)]
+pub mod api_for_tests {
+    pub use crate::api::JsHand;
+}

@@ -2,6 +2,7 @@
 // the hand with the presets, and draws it with ./renderer.js.
 
 import init, { Hand } from '../pkg/index.js';
+import { uprightFrame } from './math.js';
 import { Renderer } from './renderer.js';
 
 const $ = (id) => document.getElementById(id);
@@ -67,7 +68,9 @@ function setHand(hand, source) {
   // A new hand starts at rest.
   state.preset = hand.presetNames().includes('rest') ? 'rest' : null;
   if (old && old !== hand) old.free();
-  renderer.setMesh(hand.indices(), hand.positions(), hand.normals());
+  // Stand the hand up for display (files come in their author's frame).
+  const model = uprightFrame(hand.jointPositions(), hand.side) ?? undefined;
+  renderer.setMesh(hand.indices(), hand.positions(), hand.normals(), model);
   renderer.frameMesh();
   buildPresetButtons();
   for (const side of ['left', 'right']) {
@@ -132,14 +135,21 @@ async function run(action) {
 
 // ---- controls -------------------------------------------------------------
 
+const resolutionEl = $('resolution');
+const defaultHand = (side) => Hand.default({ side, resolution: Number(resolutionEl.value) });
+
 for (const side of ['left', 'right']) {
   $(`side-${side}`).addEventListener('click', () =>
     run(() => {
       if (state.hand && state.hand.side === side && state.source === 'default') return;
-      setHand(Hand.default({ side }), 'default');
+      setHand(defaultHand(side), 'default');
     }),
   );
 }
+
+resolutionEl.addEventListener('change', () =>
+  run(() => setHand(defaultHand(state.hand?.side ?? 'right'), 'default')),
+);
 
 $('glb-input').addEventListener('change', (ev) => {
   const input = ev.target;
@@ -225,8 +235,8 @@ async function start() {
     throw new Error(`could not load the sweephand package from /pkg/ (run \`npm run build\`): ${err.message}`);
   }
   renderer = new Renderer(canvas);
-  const hand = Hand.default({ side: 'right' });
-  setHand(hand, 'default');
+  resolutionEl.value = '7500';
+  setHand(Hand.default({ side: 'right' }), 'default');
 }
 
 start().catch((err) => {

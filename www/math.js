@@ -75,3 +75,47 @@ export function bounds(positions) {
   const radius = Math.hypot(max[0] - min[0], max[1] - min[1], max[2] - min[2]) / 2 || 0.1;
   return { min, max, center, radius };
 }
+
+/** Applies a rigid 4×4 (column-major) to an xyz array, into `out`. */
+export function transformPoints(m, src, out = new Float32Array(src.length)) {
+  for (let i = 0; i + 2 < src.length; i += 3) {
+    const x = src[i], y = src[i + 1], z = src[i + 2];
+    out[i] = m[0] * x + m[4] * y + m[8] * z + m[12];
+    out[i + 1] = m[1] * x + m[5] * y + m[9] * z + m[13];
+    out[i + 2] = m[2] * x + m[6] * y + m[10] * z + m[14];
+  }
+  return out;
+}
+
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+
+/**
+ * The rigid transform that stands a hand up for display, from its 25 WebXR
+ * joints: wrist at the origin, fingers along +Y, palm facing +Z (the default
+ * hand's own frame). Meshes from files come in whatever frame their author
+ * used. Returns null when the joints don't give a usable frame.
+ */
+export function uprightFrame(joints, side) {
+  if (!joints || joints.length < 75) return null;
+  const j = (i) => [joints[3 * i], joints[3 * i + 1], joints[3 * i + 2]];
+  const wrist = j(0);
+  const up = sub(j(11), wrist); // wrist → middle knuckle
+  let across = sub(j(6), j(21)); // pinky knuckle → index knuckle: +X on a right hand
+  if (side === 'left') across = across.map((v) => -v);
+  if (![...up, ...across].every(Number.isFinite)) return null;
+  const y = normalize3(up);
+  const xRaw = sub(across, y.map((v) => v * dot(across, y)));
+  if (Math.hypot(...xRaw) < 1e-6 || Math.hypot(...up) < 1e-6) return null;
+  const x = normalize3(xRaw);
+  const z = cross(x, y);
+  // Rows of the rotation are the hand's axes; then move the wrist to 0.
+  const t = [-dot(x, wrist), -dot(y, wrist), -dot(z, wrist)];
+  return new Float32Array([
+    x[0], y[0], z[0], 0,
+    x[1], y[1], z[1], 0,
+    x[2], y[2], z[2], 0,
+    t[0], t[1], t[2], 1,
+  ]);
+}

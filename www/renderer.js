@@ -3,7 +3,7 @@
 // Lambert with a warm scatter tint, hemisphere ambient, a soft specular and a
 // rim term, ACES-style tone mapping, sRGB output).
 
-import { bounds, lookAt, multiply, normalize3, perspective, planarShadow } from './math.js';
+import { bounds, lookAt, multiply, normalize3, perspective, planarShadow, transformPoints } from './math.js';
 
 const HAND_VS = `#version 300 es
 layout(location = 0) in vec3 aPos;
@@ -15,7 +15,7 @@ out vec3 vNrm;
 void main() {
   vec4 w = uModel * vec4(aPos, 1.0);
   vWorld = w.xyz;
-  vNrm = aNrm;
+  vNrm = mat3(uModel) * aNrm; // uModel is rigid
   gl_Position = uViewProj * w;
 }`;
 
@@ -50,7 +50,7 @@ void main() {
   if (ndv < 0.0) { n = normalize(n - v * ndv * 1.01); ndv = dot(n, v); }
 
   vec3 scatter = vec3(1.0, 0.42, 0.30);   // what skin lets through: red
-  vec3 keyCol = vec3(1.00, 0.96, 0.90) * 2.6;
+  vec3 keyCol = vec3(1.00, 0.95, 0.88) * 2.4;
   vec3 fillCol = vec3(0.70, 0.80, 1.00) * 0.55;
   vec3 backCol = vec3(1.00, 0.90, 0.85) * 0.9;
 
@@ -64,7 +64,7 @@ void main() {
   // Hemisphere ambient: cool sky above, warm bounce from the ground below.
   vec3 sky = vec3(0.60, 0.66, 0.78);
   vec3 ground = vec3(0.42, 0.34, 0.30);
-  vec3 ambient = mix(ground, sky, 0.5 + 0.5 * n.y) * 0.42;
+  vec3 ambient = mix(ground, sky, 0.5 + 0.5 * n.y) * 0.34;
   // A little occlusion near the ground, where the hand meets the disc.
   ambient *= mix(0.75, 1.0, clamp((vWorld.y - uGroundY) * 40.0, 0.0, 1.0));
 
@@ -79,7 +79,7 @@ void main() {
   float rim = pow(1.0 - clamp(ndv, 0.0, 1.0), 3.0);
   color += backCol * rim * (0.25 + 0.75 * max(dot(n, uBackDir), 0.0)) * mix(vec3(1.0), uAlbedo * 1.6, 0.5) * 0.35;
 
-  outColor = vec4(toSrgb(aces(color * 0.9)), 1.0);
+  outColor = vec4(toSrgb(aces(color * 0.85)), 1.0);
 }`;
 
 const BG_VS = `#version 300 es
@@ -202,7 +202,7 @@ export class Renderer {
     this.shadow = program(gl, HAND_VS, SHADOW_FS);
     this.bg = program(gl, BG_VS, BG_FS);
     this.ground = program(gl, GROUND_VS, GROUND_FS);
-    this.albedo = [0.89, 0.66, 0.55].map(srgbToLinear); // warm, light skin
+    this.albedo = [0.86, 0.6, 0.47].map(srgbToLinear); // warm, light skin
 
     this.vao = gl.createVertexArray();
     this.posBuf = gl.createBuffer();
@@ -229,13 +229,18 @@ export class Renderer {
     this.emptyVao = gl.createVertexArray();
 
     this.indexCount = 0;
-    this.frame = { center: [0, 0, 0], radius: 0.1, groundY: -0.05, contact: [0, 0, 0], contactSize: [0.05, 0.05] };
+    this.model = IDENTITY;
+    this.frame = { center: [0, 0, 0], radius: 0.1 };
     this.view = { yaw: 0, pitch: 0, zoom: 1 };
     this.home = { yaw: 0, pitch: 0 };
   }
 
-  /** New mesh (new topology): uploads indices, then the vertex data. */
-  setMesh(indices, positions, normals) {
+  /**
+   * New mesh (new topology): uploads indices, then the vertex data. `model`
+   * is a rigid transform applied for display (see uprightFrame in math.js).
+   */
+  setMesh(indices, positions, normals, model = IDENTITY) {
+    this.model = model;
     const gl = this.gl;
     gl.bindVertexArray(null);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, this.idxBuf);
@@ -251,7 +256,9 @@ export class Renderer {
     gl.bufferData(gl.ARRAY_BUFFER, positions, gl.DYNAMIC_DRAW);
     gl.bindBuffer(gl.ARRAY_BUFFER, this.nrmBuf);
     gl.bufferData(gl.ARRAY_BUFFER, normals, gl.DYNAMIC_DRAW);
-    this.lastBounds = bounds(positions);
+    // Bounds as displayed: the ground follows the pose, the camera does not.
+    this.scratch = transformPoints(this.model, positions, this.scratch?.length === positions.length ? this.scratch : undefined);
+    this.lastBounds = bounds(this.scratch);
   }
 
   /**
@@ -267,13 +274,7 @@ export class Renderer {
     const lookAlongZ = ext[2] <= ext[0];
     const baseYaw = lookAlongZ ? 0 : 90 * DEG;
     this.home = { yaw: baseYaw + 22 * DEG, pitch: (upright ? 14 : 38) * DEG };
-    this.frame = {
-      center: b.center,
-      radius: b.radius,
-      groundY: b.min[1] - b.radius * 0.02,
-      contact: [b.center[0], b.min[1], b.center[2]],
-      contactSize: [Math.max(ext[0] / 2, b.radius * 0.15), Math.max(ext[2] / 2, b.radius * 0.15)],
-    };
+    this.frame = { center: b.center, radius: b.radius };
     this.resetView();
   }
 
@@ -303,7 +304,16 @@ export class Renderer {
 
   draw() {
     const gl = this.gl;
-    const { center, radius, groundY, contact, contactSize } = this.frame;
+    const { center, radius } = this.frame;
+    // The ground sits just under the hand as posed now; the contact shadow
+    // under its current footprint.
+    const b = this.lastBounds ?? bounds([]);
+    const groundY = b.min[1] - radius * 0.01;
+    const contact = [b.center[0], b.min[1], b.center[2]];
+    const contactSize = [
+      Math.max((b.max[0] - b.min[0]) / 2, radius * 0.15),
+      Math.max((b.max[2] - b.min[2]) / 2, radius * 0.15),
+    ];
     const { yaw, pitch, zoom } = this.view;
     const w = gl.drawingBufferWidth;
     const h = gl.drawingBufferHeight;
@@ -364,7 +374,7 @@ export class Renderer {
         gl.stencilOp(gl.KEEP, gl.KEEP, gl.INCR);
         gl.useProgram(this.shadow.p);
         gl.uniformMatrix4fv(this.shadow.u.uViewProj, false, viewProj);
-        gl.uniformMatrix4fv(this.shadow.u.uModel, false, planarShadow(keyDir, groundY + radius * 0.002));
+        gl.uniformMatrix4fv(this.shadow.u.uModel, false, multiply(planarShadow(keyDir, groundY + radius * 0.002), this.model));
         gl.uniform3fv(this.shadow.u.uCenter, groundCenter);
         gl.uniform1f(this.shadow.u.uRadius, groundRadius);
         gl.bindVertexArray(this.vao);
@@ -380,7 +390,7 @@ export class Renderer {
       gl.depthFunc(gl.LEQUAL);
       gl.useProgram(this.hand.p);
       gl.uniformMatrix4fv(this.hand.u.uViewProj, false, viewProj);
-      gl.uniformMatrix4fv(this.hand.u.uModel, false, IDENTITY);
+      gl.uniformMatrix4fv(this.hand.u.uModel, false, this.model);
       gl.uniform3fv(this.hand.u.uEye, eye);
       gl.uniform3fv(this.hand.u.uKeyDir, keyDir);
       gl.uniform3fv(this.hand.u.uFillDir, fillDir);

@@ -36,15 +36,25 @@ fn js_err(e: HandError) -> JsError {
 }
 
 fn memory_buffer() -> JsValue {
-    wasm_bindgen::memory().unchecked_into::<WebAssembly::Memory>().buffer()
+    wasm_bindgen::memory()
+        .unchecked_into::<WebAssembly::Memory>()
+        .buffer()
 }
 
 fn f32_view(data: &[f32]) -> Float32Array {
-    Float32Array::new_with_byte_offset_and_length(&memory_buffer(), data.as_ptr() as u32, data.len() as u32)
+    Float32Array::new_with_byte_offset_and_length(
+        &memory_buffer(),
+        data.as_ptr() as u32,
+        data.len() as u32,
+    )
 }
 
 fn u32_view(data: &[u32]) -> Uint32Array {
-    Uint32Array::new_with_byte_offset_and_length(&memory_buffer(), data.as_ptr() as u32, data.len() as u32)
+    Uint32Array::new_with_byte_offset_and_length(
+        &memory_buffer(),
+        data.as_ptr() as u32,
+        data.len() as u32,
+    )
 }
 
 fn string_array<'a>(names: impl Iterator<Item = &'a str>) -> Array {
@@ -72,20 +82,29 @@ impl JsHand {
         if let Some(o) = options.filter(|o| o.is_object()) {
             let s = Reflect::get(&o, &"side".into()).unwrap_or(JsValue::UNDEFINED);
             if !s.is_undefined() {
-                let name = s.as_string().ok_or_else(|| JsError::new("side must be 'left' or 'right'"))?;
-                side = Side::parse(&name)
-                    .ok_or_else(|| JsError::new(&format!("side must be 'left' or 'right', not {name:?}")))?;
+                let name = s
+                    .as_string()
+                    .ok_or_else(|| JsError::new("side must be 'left' or 'right'"))?;
+                side = Side::parse(&name).ok_or_else(|| {
+                    JsError::new(&format!("side must be 'left' or 'right', not {name:?}"))
+                })?;
             }
             let r = Reflect::get(&o, &"resolution".into()).unwrap_or(JsValue::UNDEFINED);
             if !r.is_undefined() {
-                let v = r.as_f64().ok_or_else(|| JsError::new("resolution must be a number of vertices"))?;
+                let v = r
+                    .as_f64()
+                    .ok_or_else(|| JsError::new("resolution must be a number of vertices"))?;
                 if !v.is_finite() || v < 0.0 || v > u32::MAX as f64 {
-                    return Err(JsError::new(&format!("resolution {v} is not a vertex count")));
+                    return Err(JsError::new(&format!(
+                        "resolution {v} is not a vertex count"
+                    )));
                 }
                 resolution = v.round() as u32;
             }
         }
-        Hand::default_hand(side, resolution).map(|inner| JsHand { inner }).map_err(js_err)
+        Hand::default_hand(side, resolution)
+            .map(|inner| JsHand { inner })
+            .map_err(js_err)
     }
 
     /// A rigged glTF 2.0 hand from the bytes of a `.glb` file. Joints may be
@@ -93,7 +112,9 @@ impl JsHand {
     /// naming what is wrong for anything that is not a usable hand.
     #[wasm_bindgen(js_name = fromGlb)]
     pub fn from_glb(bytes: &[u8]) -> Result<JsHand, JsError> {
-        Hand::from_glb(bytes).map(|inner| JsHand { inner }).map_err(js_err)
+        Hand::from_glb(bytes)
+            .map(|inner| JsHand { inner })
+            .map_err(js_err)
     }
 
     /// `'left'` or `'right'`.
@@ -163,7 +184,9 @@ impl JsHand {
     #[wasm_bindgen(js_name = setAngle)]
     pub fn set_angle(&mut self, name: &str, radians: f64) -> Result<f32, JsError> {
         if !radians.is_finite() {
-            return Err(JsError::new(&format!("not a finite number: angle {radians} for {name}")));
+            return Err(JsError::new(&format!(
+                "not a finite number: angle {radians} for {name}"
+            )));
         }
         self.inner.set_angle(name, radians as f32).map_err(js_err)
     }

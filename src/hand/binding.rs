@@ -22,8 +22,9 @@
 //! digit and 0 outside a cone, normalised over the five sweeps. We make the
 //! cylinder the region where a sweep is the *closest* one (its `d` is the
 //! smallest: weight 1) and the cone a margin over that closest distance that
-//! is narrow along the digit (a third of its radius, so a finger's skin
-//! follows its own sweep only, and only the webs between fingers blend) and
+//! is zero along the digit (so a finger's skin follows its own sweep only),
+//! opens over the web between digits (a third of the radius at the MCP joint,
+//! closing by [`OWN_FROM`] of the first phalanx) and
 //! widens from the MCP joint toward the wrist (twice the radius), where palm
 //! and back vertices blend several sweeps. The weight falls smoothly from 1
 //! to 0 across the margin, so weights are continuous over the mesh, and every
@@ -37,6 +38,11 @@ use super::sweep::{Sweep, SweepTable, SAMPLES};
 
 /// Coarse step of the plane search, in samples.
 const COARSE: usize = 8;
+
+/// How far along the first phalanx (from the MCP joint, as a fraction of its
+/// length) the web between digits may blend; beyond it a digit's skin follows
+/// its own sweep only.
+pub const OWN_FROM: f32 = 0.4;
 
 /// Weights below this are dropped (and the rest renormalised).
 const MIN_WEIGHT: f32 = 1e-3;
@@ -66,7 +72,10 @@ impl Binding {
     /// `(θ, d)`: the polar coordinates of Eq. (1).
     #[must_use]
     pub fn polar(&self) -> (f32, f32) {
-        (self.local.y.atan2(self.local.x), self.local.truncate().length())
+        (
+            self.local.y.atan2(self.local.x),
+            self.local.truncate().length(),
+        )
     }
 }
 
@@ -107,7 +116,12 @@ fn candidate(table: &SweepTable, i: usize, f: f32, v: Vec3) -> Candidate {
     let (m, o): (Mat3, Vec3) = table.frame(i, f);
     let local = m.inverse() * (v - o);
     let dist = local.truncate().length() + local.z.abs();
-    Candidate { sample: i as u16, frac: f, local, dist }
+    Candidate {
+        sample: i as u16,
+        frac: f,
+        local,
+        dist,
+    }
 }
 
 /// Binds `v` to the sweep tabulated in `table`: the plane crossing with the
@@ -132,7 +146,11 @@ fn bind_one(table: &SweepTable, v: Vec3) -> Candidate {
             // Refine inside the coarse interval.
             let mut fa = f0;
             for a in i0..i1 {
-                let fb = if a + 1 == i1 { f1 } else { signed(table, a + 1, v) };
+                let fb = if a + 1 == i1 {
+                    f1
+                } else {
+                    signed(table, a + 1, v)
+                };
                 if (fa >= 0.0) != (fb >= 0.0) {
                     let f = (fa / (fa - fb)).clamp(0.0, 1.0);
                     keep(&mut best, candidate(table, a, f, v));
@@ -154,6 +172,8 @@ fn bind_one(table: &SweepTable, v: Vec3) -> Candidate {
 struct Profile {
     t_cmc: f32,
     t_mcp: f32,
+    /// Beyond this `t` the digit's skin follows its own sweep alone.
+    t_own: f32,
     radius: f32,
 }
 
@@ -162,8 +182,10 @@ impl Profile {
     /// the palm (the paper's cone).
     fn margin(&self, t: f32) -> f32 {
         let half = 0.5 * (self.t_cmc + self.t_mcp);
-        let k = if t >= self.t_mcp {
-            0.35
+        let k = if t >= self.t_own {
+            0.0
+        } else if t >= self.t_mcp {
+            0.35 * (self.t_own - t) / (self.t_own - self.t_mcp).max(1e-6)
         } else if t >= half {
             0.35 + (1.2 - 0.35) * (self.t_mcp - t) / (self.t_mcp - half).max(1e-6)
         } else if t >= self.t_cmc {
@@ -176,7 +198,7 @@ impl Profile {
 }
 
 fn falloff(s: f32) -> f32 {
-    if s <= 0.0 {
+    if s.is_nan() || s <= 0.0 {
         1.0
     } else if s >= 1.0 {
         0.0
@@ -190,7 +212,15 @@ fn falloff(s: f32) -> f32 {
 #[must_use]
 pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
     let n = positions.len();
-    let mut cands = vec![[Candidate { sample: 0, frac: 0.0, local: Vec3::ZERO, dist: 0.0 }; 5]; n];
+    let mut cands = vec![
+        [Candidate {
+            sample: 0,
+            frac: 0.0,
+            local: Vec3::ZERO,
+            dist: 0.0
+        }; 5];
+        n
+    ];
     for (v, &p) in positions.iter().enumerate() {
         for (k, s) in sweeps.iter().enumerate() {
             cands[v][k] = bind_one(&s.table, p);
@@ -198,9 +228,18 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
     }
     // Each digit's radius: the median distance of the vertices closest to
     // its sweep along its middle stretch (PIP to DIP; the thumb: MCP to IP).
-    let mut profiles = [Profile { t_cmc: 0.0, t_mcp: 0.0, radius: 0.0 }; 5];
+    let mut profiles = [Profile {
+        t_cmc: 0.0,
+        t_mcp: 0.0,
+        t_own: 0.0,
+        radius: 0.0,
+    }; 5];
     for (k, s) in sweeps.iter().enumerate() {
-        let (a, b) = if s.digit == Digit::Thumb { (1, 2) } else { (2, 3) };
+        let (a, b) = if s.digit == Digit::Thumb {
+            (1, 2)
+        } else {
+            (2, 3)
+        };
         let (ta, tb) = (s.joint_param(a), s.joint_param(b));
         let mut ds: Vec<f32> = cands
             .iter()
@@ -213,17 +252,38 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
             .collect();
         ds.sort_by(f32::total_cmp);
         let bone = (s.key_origins()[s.joint_keys[b]] - s.key_origins()[s.joint_keys[a]]).length();
-        let radius = if ds.is_empty() { 0.3 * bone } else { ds[ds.len() / 2] };
-        profiles[k] = Profile { t_cmc: s.joint_param(0), t_mcp: s.joint_param(1), radius: radius.max(1e-4) };
+        let radius = if ds.is_empty() {
+            0.3 * bone
+        } else {
+            ds[ds.len() / 2]
+        };
+        let (t_mcp, t_next) = (s.joint_param(1), s.joint_param(2));
+        profiles[k] = Profile {
+            t_cmc: s.joint_param(0),
+            t_mcp,
+            t_own: t_mcp + OWN_FROM * (t_next - t_mcp),
+            radius: radius.max(1e-4),
+        };
     }
-    let mut out = Bindings { offsets: Vec::with_capacity(n + 1), items: Vec::with_capacity(n * 2), primary: Vec::with_capacity(n) };
+    let mut out = Bindings {
+        offsets: Vec::with_capacity(n + 1),
+        items: Vec::with_capacity(n * 2),
+        primary: Vec::with_capacity(n),
+    };
     out.offsets.push(0);
     for c in &cands {
-        let dmin = c.iter().map(|c| c.dist).fold(f32::INFINITY, f32::min);
+        let t = |k: usize| SweepTable::t_of(c[k].sample as usize, c[k].frac);
+        let closest = (0..5)
+            .min_by(|&a, &b| c[a].dist.total_cmp(&c[b].dist))
+            .expect("five sweeps");
+        let dmin = c[closest].dist;
+        // Skin that is well onto its closest digit follows that digit alone,
+        // whatever the other sweeps' margins are where they meet it.
+        let cap = profiles[closest].margin(t(closest));
         let mut w = [0.0f32; 5];
         for k in 0..5 {
-            let t = SweepTable::t_of(c[k].sample as usize, c[k].frac);
-            w[k] = falloff((c[k].dist - dmin) / profiles[k].margin(t));
+            // A zero margin makes the closest sweep the only one (0 / 0 → 1).
+            w[k] = falloff((c[k].dist - dmin) / profiles[k].margin(t(k)).min(cap));
         }
         let sum: f32 = w.iter().sum();
         for x in &mut w {
@@ -260,7 +320,9 @@ pub fn reconstruct(bindings: &Bindings, sweeps: &[Sweep; 5], out: &mut [Vec3]) {
     for (v, o) in out.iter_mut().enumerate() {
         let mut acc = Vec3::ZERO;
         for b in bindings.of(v) {
-            let (m, origin) = sweeps[b.sweep as usize].table.frame(b.sample as usize, b.frac);
+            let (m, origin) = sweeps[b.sweep as usize]
+                .table
+                .frame(b.sample as usize, b.frac);
             acc += (m * b.local + origin) * b.weight;
         }
         *o = acc;

@@ -40,7 +40,6 @@ pub struct Hand {
 }
 
 impl Hand {
-    #[cfg(any())] // WIP: until default_hand lands
     /// The project's default hand (see [`default_hand`]) with about
     /// `resolution` vertices, mirrored for a left hand.
     pub fn default_hand(side: Side, resolution: u32) -> Result<Hand, HandError> {
@@ -59,7 +58,6 @@ impl Hand {
         Hand::from_mesh(mesh, joints, Some(side))
     }
 
-    #[cfg(any())] // WIP: until gltf_import lands
     /// A rigged glTF 2.0 hand from the bytes of a `.glb` file.
     pub fn from_glb(bytes: &[u8]) -> Result<Hand, HandError> {
         let imported = gltf_import::import_glb(bytes)?;
@@ -68,7 +66,11 @@ impl Hand {
 
     /// A hand from a mesh in its rest pose and the rest joint centres.
     /// `side` is decided from the geometry when `None`.
-    pub fn from_mesh(mesh: Mesh, joints: RestJoints, side: Option<Side>) -> Result<Hand, HandError> {
+    pub fn from_mesh(
+        mesh: Mesh,
+        joints: RestJoints,
+        side: Option<Side>,
+    ) -> Result<Hand, HandError> {
         mesh.validate()?;
         let rig = Rig::new(&joints, side)?;
         let sweeps = Digit::ALL.map(|d| Sweep::new(&rig, d));
@@ -223,7 +225,10 @@ impl Hand {
     /// the hand as it was, if any value is not finite.
     pub fn set_angles(&mut self, pose: &Pose) -> Result<(), HandError> {
         if let Some(i) = pose.iter().position(|a| !a.is_finite()) {
-            return Err(HandError::NotFinite(format!("angle {} for {}", pose[i], DOFS[i].name)));
+            return Err(HandError::NotFinite(format!(
+                "angle {} for {}",
+                pose[i], DOFS[i].name
+            )));
         }
         for (i, &a) in pose.iter().enumerate() {
             self.angles[i] = a.clamp(self.limits[i].0, self.limits[i].1);
@@ -267,7 +272,8 @@ impl Hand {
     /// Deforms the mesh to the current angles: skeleton → sweeps → Eq. (1)
     /// and blending → normals. Allocates nothing.
     pub fn update(&mut self) {
-        self.rig.pose(&self.angles, &mut self.frames, &mut self.joints);
+        self.rig
+            .pose(&self.angles, &mut self.frames, &mut self.joints);
         for s in &mut self.sweeps {
             s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
         }
@@ -275,7 +281,13 @@ impl Hand {
         for (o, p) in self.positions.chunks_exact_mut(3).zip(&self.deformed) {
             o.copy_from_slice(&p.to_array());
         }
-        compute_normals(&self.deformed, &self.rest.indices, &self.weld, &mut self.scratch, &mut self.normals);
+        compute_normals(
+            &self.deformed,
+            &self.rest.indices,
+            &self.weld,
+            &mut self.scratch,
+            &mut self.normals,
+        );
         for (o, p) in self.joint_positions.chunks_exact_mut(3).zip(&self.joints) {
             o.copy_from_slice(&p.to_array());
         }
@@ -305,7 +317,12 @@ fn check_is_hand(mesh: &Mesh, bindings: &Bindings, sweeps: &[Sweep; 5]) -> Resul
         let t_mcp = s.joint_param(1);
         let own = (0..n)
             .filter(|&v| bindings.primary[v] == d)
-            .filter(|&v| bindings.of(v).iter().any(|b| b.sweep as usize == d.index() && b.t() > t_mcp))
+            .filter(|&v| {
+                bindings
+                    .of(v)
+                    .iter()
+                    .any(|b| b.sweep as usize == d.index() && b.t() > t_mcp)
+            })
             .count();
         if (own as f32) < 0.01 * n as f32 {
             return Err(HandError::NotAHand(format!(
@@ -328,7 +345,10 @@ mod tests {
     }
 
     fn max_err(a: &[f32], b: &[f32]) -> f32 {
-        a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f32::max)
     }
 
     #[test]
@@ -345,8 +365,17 @@ mod tests {
     #[test]
     fn rest_gives_the_mesh_back() {
         let mut h = hand();
-        let rest: Vec<f32> = h.rest_mesh().positions.iter().flat_map(|p| p.to_array()).collect();
-        assert!(max_err(h.positions(), &rest) < 1e-6, "{}", max_err(h.positions(), &rest));
+        let rest: Vec<f32> = h
+            .rest_mesh()
+            .positions
+            .iter()
+            .flat_map(|p| p.to_array())
+            .collect();
+        assert!(
+            max_err(h.positions(), &rest) < 1e-6,
+            "{}",
+            max_err(h.positions(), &rest)
+        );
         h.set_preset("fist").unwrap();
         h.update();
         assert!(max_err(h.positions(), &rest) > 0.01);
@@ -381,17 +410,27 @@ mod tests {
             h.set_angle("index.mcp.flex", 1.2).unwrap();
             h.update();
             let tip1 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
-            assert!((tip1 - tip0).dot(palm) > 0.03, "{side:?}: index tip moved {}", tip1 - tip0);
+            assert!(
+                (tip1 - tip0).dot(palm) > 0.03,
+                "{side:?}: index tip moved {}",
+                tip1 - tip0
+            );
             // Abduction spreads the index away from the middle finger (toward the thumb).
             h.set_preset("flat").unwrap();
             h.set_angle("index.mcp.abd", 0.3).unwrap();
             h.update();
             let tip2 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
-            let thumb_side = (h.rig().rest_joints.get(super::super::JointId::ThumbCmc) - h.rig().hand.origin).dot(h.rig().hand.x_axis()).signum();
+            let thumb_side = (h.rig().rest_joints.get(super::super::JointId::ThumbCmc)
+                - h.rig().hand.origin)
+                .dot(h.rig().hand.x_axis())
+                .signum();
             h.set_angle("index.mcp.abd", 0.0).unwrap();
             h.update();
             let tip3 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
-            assert!((tip2 - tip3).dot(h.rig().hand.x_axis()) * thumb_side > 0.005, "{side:?}");
+            assert!(
+                (tip2 - tip3).dot(h.rig().hand.x_axis()) * thumb_side > 0.005,
+                "{side:?}"
+            );
         }
     }
 
@@ -407,9 +446,12 @@ mod tests {
         let mut moved_middle = 0;
         for v in 0..h.vertex_count() {
             let bs = h.bindings().of(v);
-            let d = (Vec3::from_slice(&after[3 * v..]) - Vec3::from_slice(&before[3 * v..])).length();
+            let d =
+                (Vec3::from_slice(&after[3 * v..]) - Vec3::from_slice(&before[3 * v..])).length();
             let primary = h.bindings().primary[v];
-            let beyond = bs.iter().any(|b| b.sweep as usize == primary.index() && b.t() > t_mcp[primary.index()] + 0.05);
+            let beyond = bs.iter().any(|b| {
+                b.sweep as usize == primary.index() && b.t() > t_mcp[primary.index()] + 0.05
+            });
             if primary != Digit::Middle && beyond {
                 assert!(d == 0.0, "vertex {v} of {primary:?} moved {d}");
             }
@@ -450,10 +492,25 @@ mod tests {
             assert!(h.normals().iter().all(|x| x.is_finite()), "{p}");
         }
         let before = *h.angles();
-        assert!(h.set_angle("index.mcp.flex", f32::NAN).unwrap_err().to_string().contains("finite"));
-        assert!(h.set_angle("index.knuckle.flex", 0.1).unwrap_err().to_string().contains("index.knuckle.flex"));
-        assert!(h.set_preset("karate").unwrap_err().to_string().contains("karate"));
+        assert!(h
+            .set_angle("index.mcp.flex", f32::NAN)
+            .unwrap_err()
+            .to_string()
+            .contains("finite"));
+        assert!(h
+            .set_angle("index.knuckle.flex", 0.1)
+            .unwrap_err()
+            .to_string()
+            .contains("index.knuckle.flex"));
+        assert!(h
+            .set_preset("karate")
+            .unwrap_err()
+            .to_string()
+            .contains("karate"));
         assert_eq!(&before, h.angles());
-        assert_eq!(h.set_angle("index.pip.flex", 10.0).unwrap(), h.limits("index.pip.flex").unwrap().1);
+        assert_eq!(
+            h.set_angle("index.pip.flex", 10.0).unwrap(),
+            h.limits("index.pip.flex").unwrap().1
+        );
     }
 }

@@ -76,8 +76,22 @@ pub struct DofSpec {
     pub max_deg: f32,
 }
 
-const fn d(name: &'static str, digit: Digit, joint: Joint, axis: Axis, min_deg: f32, max_deg: f32) -> DofSpec {
-    DofSpec { name, digit, joint, axis, min_deg, max_deg }
+const fn d(
+    name: &'static str,
+    digit: Digit,
+    joint: Joint,
+    axis: Axis,
+    min_deg: f32,
+    max_deg: f32,
+) -> DofSpec {
+    DofSpec {
+        name,
+        digit,
+        joint,
+        axis,
+        min_deg,
+        max_deg,
+    }
 }
 
 /// Number of DOFs.
@@ -125,7 +139,8 @@ pub fn dof_index(name: &str) -> Option<usize> {
 /// Index of the DOF of `digit`, `joint`, `axis`, if that DOF exists.
 #[must_use]
 pub fn find(digit: Digit, joint: Joint, axis: Axis) -> Option<usize> {
-    DOFS.iter().position(|s| s.digit == digit && s.joint == joint && s.axis == axis)
+    DOFS.iter()
+        .position(|s| s.digit == digit && s.joint == joint && s.axis == axis)
 }
 
 /// Joint angles in radians, one per entry of [`DOFS`].
@@ -133,7 +148,17 @@ pub type Pose = [f32; DOF_COUNT];
 
 /// Names of the presets, `rest` first. `rest` is the pose the mesh was
 /// modelled in; the others are the same angles on every hand.
-pub const PRESET_NAMES: [&str; 9] = ["rest", "flat", "relaxed", "fist", "victory", "point", "ok", "pinch", "thumbs-up"];
+pub const PRESET_NAMES: [&str; 9] = [
+    "rest",
+    "flat",
+    "relaxed",
+    "fist",
+    "victory",
+    "point",
+    "ok",
+    "pinch",
+    "thumbs-up",
+];
 
 /// Angles (degrees) of a preset other than `rest`, as `(dof name, degrees)`;
 /// DOFs not listed are 0. `None` for `rest` and unknown names.
@@ -296,7 +321,13 @@ mod tests {
         for (i, s) in DOFS.iter().enumerate() {
             let parts: Vec<&str> = s.name.split('.').collect();
             assert_eq!(parts.len(), 3, "{}", s.name);
-            assert!(digits.contains(&parts[0]) && joints.contains(&parts[1]) && axes.contains(&parts[2]), "{}", s.name);
+            assert!(
+                digits.contains(&parts[0])
+                    && joints.contains(&parts[1])
+                    && axes.contains(&parts[2]),
+                "{}",
+                s.name
+            );
             assert_eq!(parts[0], s.digit.name());
             assert!(s.min_deg < s.max_deg, "{}", s.name);
             assert_eq!(dof_index(s.name), Some(i));

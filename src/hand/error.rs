@@ -38,7 +38,11 @@ impl fmt::Display for HandError {
             HandError::NoMesh(m) => write!(f, "no mesh to use: {m}"),
             HandError::NoSkin(m) => write!(f, "the mesh has no skin: {m}"),
             HandError::MissingJoints(j) => {
-                write!(f, "the skin is missing joints a hand needs: {}", j.join(", "))
+                write!(
+                    f,
+                    "the skin is missing joints a hand needs: {}",
+                    j.join(", ")
+                )
             }
             HandError::NotAHand(m) => write!(f, "the mesh is not a hand: {m}"),
             HandError::UnknownName { kind, name, hint } => {

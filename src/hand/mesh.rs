@@ -66,11 +66,17 @@ impl Mesh {
             )));
         }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
-            return Err(HandError::NotFinite(format!("vertex {i} has position {}", self.positions[i])));
+            return Err(HandError::NotFinite(format!(
+                "vertex {i} has position {}",
+                self.positions[i]
+            )));
         }
         if let Some(uv) = &self.uvs {
             if uv.len() != n {
-                return Err(HandError::InvalidGlb(format!("{} texture coordinates for {n} vertices", uv.len())));
+                return Err(HandError::InvalidGlb(format!(
+                    "{} texture coordinates for {n} vertices",
+                    uv.len()
+                )));
             }
         }
         if let Some(s) = &self.skin {
@@ -81,8 +87,14 @@ impl Mesh {
                     s.weights.len()
                 )));
             }
-            if s.joints.iter().flatten().any(|&j| j as usize >= JOINT_COUNT) {
-                return Err(HandError::InvalidGlb("skin joint index out of range".into()));
+            if s.joints
+                .iter()
+                .flatten()
+                .any(|&j| j as usize >= JOINT_COUNT)
+            {
+                return Err(HandError::InvalidGlb(
+                    "skin joint index out of range".into(),
+                ));
             }
         }
         Ok(())
@@ -102,9 +114,10 @@ impl Mesh {
     /// Axis-aligned bounds `(min, max)`.
     #[must_use]
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions.iter().fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), &p| {
-            (lo.min(p), hi.max(p))
-        })
+        self.positions.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        )
     }
 }
 
@@ -147,7 +160,10 @@ impl WeldMap {
     /// True when no two vertices share a position.
     #[must_use]
     pub fn is_identity(&self) -> bool {
-        self.canonical.iter().enumerate().all(|(i, &c)| c as usize == i)
+        self.canonical
+            .iter()
+            .enumerate()
+            .all(|(i, &c)| c as usize == i)
     }
 }
 
@@ -155,7 +171,13 @@ impl WeldMap {
 /// (three floats a vertex). Vertices that share a position (per `weld`) get
 /// the same normal. Allocates nothing: `scratch` must hold one `Vec3` a
 /// vertex.
-pub fn compute_normals(positions: &[Vec3], indices: &[u32], weld: &WeldMap, scratch: &mut [Vec3], out: &mut [f32]) {
+pub fn compute_normals(
+    positions: &[Vec3],
+    indices: &[u32],
+    weld: &WeldMap,
+    scratch: &mut [Vec3],
+    out: &mut [f32],
+) {
     debug_assert_eq!(scratch.len(), positions.len());
     debug_assert_eq!(out.len(), positions.len() * 3);
     scratch.fill(Vec3::ZERO);
@@ -197,7 +219,10 @@ mod tests {
         for i in 0..4 {
             let n = Vec3::from_slice(&out[i * 3..]);
             assert!((n.length() - 1.0).abs() < 1e-6);
-            assert!(n.dot(m.positions[i] - centre) > 0.0, "vertex {i} normal {n} points inward");
+            assert!(
+                n.dot(m.positions[i] - centre) > 0.0,
+                "vertex {i} normal {n} points inward"
+            );
         }
     }
 

@@ -53,7 +53,13 @@ pub enum Digit {
 
 impl Digit {
     /// All five, thumb first.
-    pub const ALL: [Digit; 5] = [Digit::Thumb, Digit::Index, Digit::Middle, Digit::Ring, Digit::Little];
+    pub const ALL: [Digit; 5] = [
+        Digit::Thumb,
+        Digit::Index,
+        Digit::Middle,
+        Digit::Ring,
+        Digit::Little,
+    ];
     /// The four fingers.
     pub const FINGERS: [Digit; 4] = [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little];
 
@@ -126,9 +132,9 @@ impl JointId {
     pub const ALL: [JointId; JOINT_COUNT] = {
         use JointId::*;
         [
-            Wrist, ThumbCmc, ThumbMcp, ThumbIp, ThumbTip, IndexCmc, IndexMcp, IndexPip, IndexDip, IndexTip, MiddleCmc,
-            MiddleMcp, MiddlePip, MiddleDip, MiddleTip, RingCmc, RingMcp, RingPip, RingDip, RingTip, LittleCmc,
-            LittleMcp, LittlePip, LittleDip, LittleTip,
+            Wrist, ThumbCmc, ThumbMcp, ThumbIp, ThumbTip, IndexCmc, IndexMcp, IndexPip, IndexDip,
+            IndexTip, MiddleCmc, MiddleMcp, MiddlePip, MiddleDip, MiddleTip, RingCmc, RingMcp,
+            RingPip, RingDip, RingTip, LittleCmc, LittleMcp, LittlePip, LittleDip, LittleTip,
         ]
     };
 
@@ -315,13 +321,17 @@ impl Rig {
     pub fn new(joints: &RestJoints, side_hint: Option<Side>) -> Result<Rig, HandError> {
         use JointId::*;
         if !joints.is_finite() {
-            return Err(HandError::NotFinite("a joint position is NaN or infinite".into()));
+            return Err(HandError::NotFinite(
+                "a joint position is NaN or infinite".into(),
+            ));
         }
         let p = |j: JointId| joints.get(j);
         let wrist = p(Wrist);
         let scale = (p(MiddleMcp) - wrist).length();
         if scale < 1e-4 {
-            return Err(HandError::NotAHand("the wrist and the middle MCP joint coincide".into()));
+            return Err(HandError::NotAHand(
+                "the wrist and the middle MCP joint coincide".into(),
+            ));
         }
         // Every bone must have a length well above rounding noise.
         for digit in Digit::ALL {
@@ -340,11 +350,14 @@ impl Rig {
         let n_cross = (p(IndexMcp) - wrist).cross(p(LittleMcp) - wrist);
         let n_cross = (n_cross - y * n_cross.dot(y)).normalize_or_zero();
         if n_cross == Vec3::ZERO {
-            return Err(HandError::NotAHand("the index and little MCP joints are in line with the wrist".into()));
+            return Err(HandError::NotAHand(
+                "the index and little MCP joints are in line with the wrist".into(),
+            ));
         }
         // For a right hand (index, little) × order gives the palm normal.
         let side = side_hint.unwrap_or_else(|| {
-            let thumb = (p(ThumbTip) - wrist).dot(n_cross) * 3.0 + (p(ThumbIp) - wrist).dot(n_cross);
+            let thumb =
+                (p(ThumbTip) - wrist).dot(n_cross) * 3.0 + (p(ThumbIp) - wrist).dot(n_cross);
             let curl: f32 = Digit::FINGERS
                 .iter()
                 .map(|d| (p(d.joints()[4]) - p(d.joints()[1])).dot(n_cross))
@@ -380,7 +393,11 @@ impl Rig {
                     ),
                     (Digit::Thumb, 1) => (
                         BoneKind::Mcp,
-                        [dof::find(digit, Joint::Mcp, Axis::Abd).map(|i| (i, -s)), flex(digit, Joint::Mcp), None],
+                        [
+                            dof::find(digit, Joint::Mcp, Axis::Abd).map(|i| (i, -s)),
+                            flex(digit, Joint::Mcp),
+                            None,
+                        ],
                     ),
                     (Digit::Thumb, _) => (BoneKind::Hinge, [None, flex(digit, Joint::Ip), None]),
                     (_, 0) => (BoneKind::FingerCmc, [None, flex(digit, Joint::Cmc), None]),
@@ -393,13 +410,26 @@ impl Rig {
                         let sign = if toward_thumb { -s } else { s };
                         (
                             BoneKind::Mcp,
-                            [dof::find(digit, Joint::Mcp, Axis::Abd).map(|i| (i, sign)), flex(digit, Joint::Mcp), None],
+                            [
+                                dof::find(digit, Joint::Mcp, Axis::Abd).map(|i| (i, sign)),
+                                flex(digit, Joint::Mcp),
+                                None,
+                            ],
                         )
                     }
                     (_, 2) => (BoneKind::Hinge, [None, flex(digit, Joint::Pip), None]),
                     _ => (BoneKind::Hinge, [None, flex(digit, Joint::Dip), None]),
                 };
-                bones.push(Bone { digit, kind, start, end, length, zero: Quat::IDENTITY, rest: [0.0; 3], dofs });
+                bones.push(Bone {
+                    digit,
+                    kind,
+                    start,
+                    end,
+                    length,
+                    zero: Quat::IDENTITY,
+                    rest: [0.0; 3],
+                    dofs,
+                });
             }
         }
 
@@ -436,7 +466,10 @@ impl Rig {
                 }
                 bones[bi].zero = zero;
                 bones[bi].rest = rest;
-                rest_frames[bi] = Frame::new(parent.rotation * zero * local_rotation(bone.kind, rest), p(bone.start));
+                rest_frames[bi] = Frame::new(
+                    parent.rotation * zero * local_rotation(bone.kind, rest),
+                    p(bone.start),
+                );
             }
         }
         let bones: [Bone; BONE_COUNT] = bones.try_into().expect("19 bones");
@@ -452,13 +485,24 @@ impl Rig {
         if let Some((i, _)) = bones[0].dofs[2] {
             rest_pose[i] = 0.0;
         }
-        Ok(Rig { side, hand, bones, rest_joints: *joints, rest_pose, rest_frames })
+        Ok(Rig {
+            side,
+            hand,
+            bones,
+            rest_joints: *joints,
+            rest_pose,
+            rest_frames,
+        })
     }
 
     /// The raw angle of one slot of bone `b` for `pose`.
     fn raw(&self, b: usize, slot: usize, pose: &Pose) -> f32 {
         let bone = &self.bones[b];
-        let fixed = if bone.kind == BoneKind::ThumbCmc && slot == 2 { bone.rest[2] } else { 0.0 };
+        let fixed = if bone.kind == BoneKind::ThumbCmc && slot == 2 {
+            bone.rest[2]
+        } else {
+            0.0
+        };
         match bone.dofs[slot] {
             Some((i, sign)) => fixed + pose[i] * sign,
             None => bone.rest[slot],
@@ -468,7 +512,12 @@ impl Rig {
     /// Poses the skeleton: writes every bone's frame (`y` along the bone,
     /// origin at its proximal joint) and every joint's position. The wrist
     /// stays where it is. Allocates nothing.
-    pub fn pose(&self, pose: &Pose, frames: &mut [Frame; BONE_COUNT], joints: &mut [Vec3; JOINT_COUNT]) {
+    pub fn pose(
+        &self,
+        pose: &Pose,
+        frames: &mut [Frame; BONE_COUNT],
+        joints: &mut [Vec3; JOINT_COUNT],
+    ) {
         joints[JointId::Wrist.index()] = self.hand.origin;
         for digit in Digit::ALL {
             let b0 = BONE_START[digit.index()];
@@ -480,9 +529,16 @@ impl Rig {
                     Frame::new(self.hand.rotation, self.rest_joints.get(bone.start))
                 } else {
                     let pf = frames[bi - 1];
-                    Frame::new(pf.rotation, pf.to_world(Vec3::new(0.0, self.bones[bi - 1].length, 0.0)))
+                    Frame::new(
+                        pf.rotation,
+                        pf.to_world(Vec3::new(0.0, self.bones[bi - 1].length, 0.0)),
+                    )
                 };
-                let a = [self.raw(bi, 0, pose), self.raw(bi, 1, pose), self.raw(bi, 2, pose)];
+                let a = [
+                    self.raw(bi, 0, pose),
+                    self.raw(bi, 1, pose),
+                    self.raw(bi, 2, pose),
+                ];
                 let rot = (parent.rotation * bone.zero * local_rotation(bone.kind, a)).normalize();
                 frames[bi] = Frame::new(rot, parent.origin);
                 joints[bone.start.index()] = parent.origin;

@@ -51,7 +51,10 @@ pub struct SweepTable {
 
 impl SweepTable {
     fn new() -> Self {
-        Self { origin: vec![Vec3::ZERO; SAMPLES], rotation: vec![Mat3::IDENTITY; SAMPLES] }
+        Self {
+            origin: vec![Vec3::ZERO; SAMPLES],
+            rotation: vec![Mat3::IDENTITY; SAMPLES],
+        }
     }
 
     /// The frame at sample `i` blended toward sample `i + 1` by `f`.
@@ -91,7 +94,13 @@ pub struct Sweep {
 }
 
 /// Key frames of one digit for the given bone frames and joint positions.
-fn key_frames(rig: &Rig, digit: Digit, frames: &[Frame; BONE_COUNT], joints: &[Vec3; JOINT_COUNT], out: &mut Vec<Frame>) {
+fn key_frames(
+    rig: &Rig,
+    digit: Digit,
+    frames: &[Frame; BONE_COUNT],
+    joints: &[Vec3; JOINT_COUNT],
+    out: &mut Vec<Frame>,
+) {
     out.clear();
     let b0 = BONE_START[digit.index()];
     let js = digit.joints();
@@ -112,9 +121,15 @@ fn key_frames(rig: &Rig, digit: Digit, frames: &[Frame; BONE_COUNT], joints: &[V
     out.push(Frame::new(hand.slerp(bone(0), 0.5), pos(0)));
     for k in 1..nb {
         let spread = KNUCKLE_SPREAD * len(k - 1).min(len(k));
-        out.push(Frame::new(bone(k - 1), pos(k) - frames[b0 + k - 1].y_axis() * spread));
+        out.push(Frame::new(
+            bone(k - 1),
+            pos(k) - frames[b0 + k - 1].y_axis() * spread,
+        ));
         out.push(Frame::new(bone(k - 1).slerp(bone(k), 0.5), pos(k)));
-        out.push(Frame::new(bone(k), pos(k) + frames[b0 + k].y_axis() * spread));
+        out.push(Frame::new(
+            bone(k),
+            pos(k) + frames[b0 + k].y_axis() * spread,
+        ));
     }
     out.push(Frame::new(bone(nb - 1), pos(nb)));
 }
@@ -138,8 +153,16 @@ impl Sweep {
         let mut joint_keys = vec![1];
         joint_keys.extend((1..nb).map(|k| 3 * k));
         joint_keys.push(keys.len() - 1);
-        let mut sweep =
-            Sweep { digit, matrix, origins, rotations, trajectory, orientation, table: SweepTable::new(), joint_keys };
+        let mut sweep = Sweep {
+            digit,
+            matrix,
+            origins,
+            rotations,
+            trajectory,
+            orientation,
+            table: SweepTable::new(),
+            joint_keys,
+        };
         sweep.tabulate();
         sweep
     }
@@ -181,7 +204,13 @@ impl Sweep {
     }
 
     /// Rebuilds the sweep for posed bone frames and joints. Allocates nothing.
-    pub fn update(&mut self, rig: &Rig, frames: &[Frame; BONE_COUNT], joints: &[Vec3; JOINT_COUNT], keys: &mut Vec<Frame>) {
+    pub fn update(
+        &mut self,
+        rig: &Rig,
+        frames: &[Frame; BONE_COUNT],
+        joints: &[Vec3; JOINT_COUNT],
+        keys: &mut Vec<Frame>,
+    ) {
         key_frames(rig, self.digit, frames, joints, keys);
         for (i, k) in keys.iter().enumerate() {
             self.origins[i] = k.origin;

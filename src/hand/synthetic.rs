@@ -24,7 +24,11 @@ pub fn joints() -> RestJoints {
         let dir = (Vec3::new(x1, 0.02 + len[0], 0.0) - p[i]).normalize();
         let mut at = p[i];
         for (k, l) in len.iter().enumerate() {
-            let d = if k == 0 { dir } else { (dir + Vec3::new(0.0, 0.0, 0.0)).normalize() };
+            let d = if k == 0 {
+                dir
+            } else {
+                (dir + Vec3::new(0.0, 0.0, 0.0)).normalize()
+            };
             at += d * *l;
             p[i + k + 1] = at;
         }
@@ -77,5 +81,10 @@ pub fn mesh(j: &RestJoints) -> Mesh {
     let n = pos.len() as u32;
     // Triangles are irrelevant to binding; a fan keeps the mesh valid.
     let indices = (1..n - 1).flat_map(|i| [0, i, i + 1]).collect();
-    Mesh { positions: pos, indices, uvs: None, skin: None }
+    Mesh {
+        positions: pos,
+        indices,
+        uvs: None,
+        skin: None,
+    }
 }

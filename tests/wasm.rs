@@ -1,0 +1,107 @@
+//! The JS API, exercised inside wasm under Node (`wasm-pack test --node`).
+#![cfg(target_arch = "wasm32")]
+
+use sweephand::api_for_tests::JsHand;
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::*;
+
+const WEBXR: &[u8] = include_bytes!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/hands/webxr-generic-hand-right.glb"
+));
+
+fn opts(side: &str, resolution: f64) -> JsValue {
+    let o = js_sys::Object::new();
+    js_sys::Reflect::set(&o, &"side".into(), &side.into()).unwrap();
+    js_sys::Reflect::set(&o, &"resolution".into(), &resolution.into()).unwrap();
+    o.into()
+}
+
+fn message(e: wasm_bindgen::JsError) -> String {
+    let v: JsValue = e.into();
+    js_sys::Reflect::get(&v, &"message".into())
+        .unwrap()
+        .as_string()
+        .unwrap()
+}
+
+#[wasm_bindgen_test]
+fn default_hand_has_views_of_the_right_sizes() {
+    let h = JsHand::default_hand(None).unwrap();
+    let n = h.vertex_count();
+    assert!((5000..10000).contains(&n), "{n}");
+    assert_eq!(h.positions().length() as usize, 3 * n);
+    assert_eq!(h.normals().length() as usize, 3 * n);
+    assert_eq!(h.indices().length() as usize, 3 * h.triangle_count());
+    assert_eq!(h.joint_positions().length(), 75);
+    assert_eq!(h.side(), "right");
+}
+
+#[wasm_bindgen_test]
+fn left_hand_and_resolution_options() {
+    let h = JsHand::default_hand(Some(opts("left", 3000.0).into())).unwrap();
+    assert_eq!(h.side(), "left");
+    assert!((2000..4000).contains(&h.vertex_count()));
+    let e = message(
+        JsHand::default_hand(Some(opts("middle", 3000.0).into()))
+            .err()
+            .unwrap(),
+    );
+    assert!(e.contains("side"), "{e}");
+    let e = message(
+        JsHand::default_hand(Some(opts("left", 10.0).into()))
+            .err()
+            .unwrap(),
+    );
+    assert!(e.contains("resolution"), "{e}");
+}
+
+#[wasm_bindgen_test]
+fn rest_preset_gives_back_the_webxr_mesh() {
+    let mut h = JsHand::from_glb(WEBXR).unwrap();
+    assert_eq!(h.vertex_count(), 1360);
+    let rest = h.positions().to_vec();
+    h.set_preset("fist").unwrap();
+    h.update();
+    let fist = h.positions().to_vec();
+    let moved = rest
+        .iter()
+        .zip(&fist)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(moved > 0.02, "fist moved the skin only {moved} m");
+    h.set_preset("rest").unwrap();
+    h.update();
+    let back = h.positions().to_vec();
+    let err = rest
+        .iter()
+        .zip(&back)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(err <= 1e-4, "rest error {err} m");
+}
+
+#[wasm_bindgen_test]
+fn angles_clamp_and_bad_values_leave_the_hand_unchanged() {
+    let mut h = JsHand::default_hand(Some(opts("right", 2000.0).into())).unwrap();
+    let lim = h.limits("index.pip.flex").unwrap().to_vec();
+    assert_eq!(h.set_angle("index.pip.flex", 9.0).unwrap(), lim[1]);
+    let before = h.angle("index.pip.flex").unwrap();
+    let e = message(h.set_angle("index.pip.flex", f64::NAN).err().unwrap());
+    assert!(e.contains("finite"), "{e}");
+    assert_eq!(h.angle("index.pip.flex").unwrap(), before);
+    let e = message(h.set_angle("index.pop.flex", 0.1).err().unwrap());
+    assert!(e.contains("index.pop.flex"), "{e}");
+    let e = message(h.set_preset("karate").err().unwrap());
+    assert!(e.contains("karate"), "{e}");
+    assert_eq!(h.dof_names().length(), 24);
+    assert_eq!(h.preset_names().length(), 9);
+}
+
+#[wasm_bindgen_test]
+fn broken_glb_is_a_clear_error() {
+    let e = message(JsHand::from_glb(&[1, 2, 3]).err().unwrap());
+    assert!(e.contains("glb"), "{e}");
+    let e = message(JsHand::from_glb(&WEBXR[..WEBXR.len() / 2]).err().unwrap());
+    assert!(e.contains("glb") || e.contains("truncated"), "{e}");
+}
