@@ -30,9 +30,9 @@ const log = (msg) => console.log(`[setup] ${msg}`);
 class SetupError extends Error {}
 
 /** Runs a command, inheriting stdio. Throws on failure unless `allowFail`. */
-function run(cmd, args, { allowFail = false, cwd = ROOT } = {}) {
+function run(cmd, args, { allowFail = false, cwd = ROOT, env = {} } = {}) {
   log(`$ ${[cmd, ...args].join(' ')}`);
-  const r = spawnSync(cmd, args, { stdio: 'inherit', cwd, env: process.env });
+  const r = spawnSync(cmd, args, { stdio: 'inherit', cwd, env: { ...process.env, ...env } });
   if (r.error) {
     if (allowFail) return false;
     throw new SetupError(`could not run ${cmd}: ${r.error.message}`);
@@ -217,8 +217,9 @@ function ensureChromium({ check }) {
         '  (or point CHROMIUM_PATH at another Chromium build) and run this again.',
     );
   }
-  run('apt-get', ['update']);
-  run('apt-get', ['install', '-y', '--no-install-recommends', 'chromium']);
+  const env = { DEBIAN_FRONTEND: 'noninteractive' };
+  run('apt-get', ['update'], { env });
+  run('apt-get', ['install', '-y', 'chromium'], { env });
   if (!existsSync(CHROMIUM_PATH)) throw new SetupError(`apt-get installed chromium but ${CHROMIUM_PATH} is still missing`);
   log(`ok: ${CHROMIUM_PATH}`);
   return [];

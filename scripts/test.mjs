@@ -72,5 +72,5 @@ for (const r of results) console.log(`  ${r.ok ? 'ok  ' : 'FAIL'} ${r.s.name} ($
 for (const s of suites.slice(results.length)) console.log(`  skip ${s.name} (not run after the failure)`);
 console.log(`  total ${((Date.now() - t0) / 1000).toFixed(1)} s`);
 const counts = `${passed} passed, ${failedCount} failed${skipped ? `, ${skipped} skipped` : ''}`;
-console.log(failed ? `suites failed: ${counts}` : `all suites passed: ${counts}`);
+console.log(`suites: ${counts}`);
 process.exit(failed ? 1 : 0);

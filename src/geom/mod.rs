@@ -8,7 +8,9 @@
 pub mod bspline;
 pub mod frame;
 pub mod quat_curve;
+pub mod surface;
 
 pub use bspline::{CubicBSpline, InterpolationMatrix};
 pub use frame::Frame;
 pub use quat_curve::{QuatCurve, QuatInterpolation};
+pub use surface::{BSplineSurface, SurfaceInterpolation};

@@ -22,9 +22,10 @@
 //! digit and 0 outside a cone, normalised over the five sweeps. We make the
 //! cylinder the region where a sweep is the *closest* one (its `d` is the
 //! smallest: weight 1) and the cone a margin over that closest distance that
-//! is zero along the digit (so a finger's skin follows its own sweep only),
-//! opens over the web between digits (a third of the radius at the MCP joint,
-//! closing by [`OWN_FROM`] of the first phalanx) and
+//! is zero along a digit past [`OWN_FROM`] of its first phalanx (so a
+//! finger's skin follows its own sweep only), opens over the web between
+//! digits ([`WEB_MARGIN`] radii up to [`WEB_TO`] of the first phalanx; the
+//! thumb's web, palm skin, starts from the palm's margin) and
 //! widens from the MCP joint toward the wrist (twice the radius), where palm
 //! and back vertices blend several sweeps. The weight falls smoothly from 1
 //! to 0 across the margin, so weights are continuous over the mesh, and every
@@ -39,10 +40,18 @@ use super::sweep::{Sweep, SweepTable, SAMPLES};
 /// Coarse step of the plane search, in samples.
 const COARSE: usize = 8;
 
-/// How far along the first phalanx (from the MCP joint, as a fraction of its
-/// length) the web between digits may blend; beyond it a digit's skin follows
-/// its own sweep only.
-pub const OWN_FROM: f32 = 0.4;
+/// The blending margin over the web between two fingers, in digit radii:
+/// the crotch of the web blends over about this width, so that fingers posed
+/// differently stretch the web instead of folding it.
+pub const WEB_MARGIN: f32 = 0.5;
+
+/// The web keeps its full margin up to this fraction of the first phalanx
+/// (past the crotch of every hand we have seen: about a third).
+pub const WEB_TO: f32 = 0.3;
+
+/// Beyond this fraction of the first phalanx a digit's skin follows its own
+/// sweep alone.
+pub const OWN_FROM: f32 = 0.6;
 
 /// Weights below this are dropped (and the rest renormalised).
 const MIN_WEIGHT: f32 = 1e-3;
@@ -174,6 +183,11 @@ struct Profile {
     t_mcp: f32,
     /// Beyond this `t` the digit's skin follows its own sweep alone.
     t_own: f32,
+    /// Up to this `t` the web keeps its full margin `at_full`.
+    t_full: f32,
+    at_full: f32,
+    /// Margin at the MCP joint, in radii.
+    at_mcp: f32,
     radius: f32,
 }
 
@@ -184,10 +198,14 @@ impl Profile {
         let half = 0.5 * (self.t_cmc + self.t_mcp);
         let k = if t >= self.t_own {
             0.0
+        } else if t >= self.t_full {
+            self.at_full * (self.t_own - t) / (self.t_own - self.t_full).max(1e-6)
         } else if t >= self.t_mcp {
-            0.35 * (self.t_own - t) / (self.t_own - self.t_mcp).max(1e-6)
+            self.at_full
+                + (self.at_mcp - self.at_full) * (self.t_full - t)
+                    / (self.t_full - self.t_mcp).max(1e-6)
         } else if t >= half {
-            0.35 + (1.2 - 0.35) * (self.t_mcp - t) / (self.t_mcp - half).max(1e-6)
+            self.at_mcp + (1.2 - self.at_mcp) * (self.t_mcp - t) / (self.t_mcp - half).max(1e-6)
         } else if t >= self.t_cmc {
             1.2 + (2.0 - 1.2) * (half - t) / (half - self.t_cmc).max(1e-6)
         } else {
@@ -232,6 +250,9 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         t_cmc: 0.0,
         t_mcp: 0.0,
         t_own: 0.0,
+        t_full: 0.0,
+        at_full: 0.0,
+        at_mcp: 0.0,
         radius: 0.0,
     }; 5];
     for (k, s) in sweeps.iter().enumerate() {
@@ -262,6 +283,15 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
             t_cmc: s.joint_param(0),
             t_mcp,
             t_own: t_mcp + OWN_FROM * (t_next - t_mcp),
+            t_full: t_mcp + WEB_TO * (t_next - t_mcp),
+            at_full: WEB_MARGIN,
+            // The web between thumb and index is palm skin: it blends as
+            // widely at the thumb's MCP as the palm does.
+            at_mcp: if s.digit == Digit::Thumb {
+                1.2
+            } else {
+                WEB_MARGIN
+            },
             radius: radius.max(1e-4),
         };
     }

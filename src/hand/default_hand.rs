@@ -4,24 +4,29 @@
 //! # Shape
 //!
 //! The skin is the zero set of a signed distance field (millimetres while
-//! building, metres in the output) assembled from simple pieces around the
-//! joints of [`rest_joints`]:
+//! building, metres in the output) assembled from simple pieces placed on the
+//! joints of [`rest_joints`], so the geometry follows the skeleton:
 //!
 //! - each finger and the thumb is a chain of *round cones* (tapered capsules)
 //!   from joint to joint, with an elliptic cross-section flattened
-//!   dorso-palmarly, plus small ellipsoids for the palmar pad of the distal
-//!   phalanx and the dorsal bump of the PIP (thumb: IP) joint;
-//! - the palm is a *pillow*: a planar outline (a concave polygon, rounded
-//!   with an in-plane radius) between a dorsal and a palmar height field,
-//!   which give a flatter back of the hand, a slightly hollow palm centre,
-//!   thin interdigital webs and the thin first web space;
-//! - ellipsoids add the thenar and hypothenar eminences and the dorsal
-//!   knuckle bumps of the MCP joints; an elliptic cylinder with a rounded cap
-//!   is the short wrist stub.
+//!   dorso-palmarly (also at the rounded tip), plus small ellipsoids for the
+//!   palmar pad of the distal phalanx and the slight dorsal bump of the PIP
+//!   (thumb: IP) joint;
+//! - the palm, with the wrist stub, is a *pillow*: a planar outline (a
+//!   polygon, rounded by 10 mm in its plane) squeezed between a dorsal and a
+//!   palmar height field. The outline gives the palm's taper to the wrist,
+//!   the thin first web space and the interdigital webs a third of the way
+//!   up the proximal phalanges; its rounded end closes the wrist stub. The
+//!   height fields give a flatter, transversely convex back of the hand, a
+//!   slightly hollow palm centre, the thenar and hypothenar eminences (smooth
+//!   mounds) and thin webs;
+//! - ellipsoids add the dorsal knuckle bumps of the MCP joints and the first
+//!   dorsal interosseous between the thumb and index metacarpals.
 //!
 //! The pieces are joined with the quadratic polynomial smooth minimum
-//! `min(a, b) - h²k/4`, `h = max(k - |a - b|, 0) / k` (Quilez, "smooth
-//! minimum"), with radius `k` between 3 mm (pads, knuckles) and 14 mm (wrist).
+//! `min(a, b) - h²/4k`, `h = max(k - |a - b|, 0)` (Quilez, "smooth minimum"),
+//! with radius `k` from 3 mm (pads, bumps) to 14 mm (first interosseous):
+//! 7 mm between fingers and palm, 12 mm for the thumb.
 //!
 //! # Meshing
 //!
@@ -29,11 +34,12 @@
 //! requested vertex count, and the surface is extracted with *surface nets*:
 //! one vertex per sign-changing cell, one quad per sign-changing grid edge,
 //! oriented by the edge's sign. Only cells on the surface are visited: the
-//! surface is followed from a seed cell across cell faces that change sign,
-//! so a call evaluates the field at about three points per output vertex,
-//! and the result is a single connected component. The field is evaluated
-//! through a per-block program: for each block of 4³ cells the smooth-min
-//! tree is pruned by interval bounds to the few pieces that can matter there.
+//! surface is followed from a seed cell inside the palm across cell faces
+//! that change sign, so the result is one connected component and the field
+//! is sampled at about two grid points per output vertex. Each block of 4³
+//! cells evaluates the field with its own program: the smooth-minimum tree
+//! pruned, by interval bounds over the block, to the few pieces that can
+//! matter there.
 //!
 //! Surface nets is combinatorially the boundary of the union of voxels
 //! centred on the inside samples, so its mesh is a closed 2-manifold exactly
@@ -45,10 +51,12 @@
 //! is followed, by moving the outside sample nearest the surface inside;
 //! the repair only adds samples, so it terminates.
 //!
-//! The vertices are then projected onto the zero set by a Newton step along
-//! the field's gradient (tetrahedral finite differences), smoothed twice by a
-//! Laplacian step followed by re-projection, and each quad is split along its
-//! shorter diagonal. Vertex counts are within a few percent of the request.
+//! Each vertex is then projected onto the zero set by a Newton step along
+//! the gradient of the trilinear interpolant of its cell, smoothed twice by a
+//! Laplacian step followed by re-projection (reusing that gradient), and kept
+//! within a cell of its own; each quad is split along its shorter diagonal.
+//! The spacing is calibrated on a quick coarse pass; vertex counts land
+//! within a few percent of the request.
 //!
 //! # Proportions
 //!
@@ -395,7 +403,19 @@ struct Palm {
     /// of its squared length.
     edges: Vec<(Vec2, f32)>,
     r: f32,
+    /// A grid of square tiles over the outline: per tile, the sign of the
+    /// distance when the tile does not straddle the outline (else 0), and
+    /// the range of `tile_edges` listing the edges that can be nearest there.
+    tiles: Vec<(i8, u16, u16)>,
+    tile_edges: Vec<u8>,
+    tile_origin: Vec2,
+    tile_n: [i32; 2],
 }
+
+/// Smallest half-thickness of the palm, mm.
+const PALM_MIN_HALF_THICKNESS: f32 = 3.0;
+/// Edge of the palm's tiles, mm.
+const TILE: f32 = 6.0;
 
 impl Palm {
     fn new(poly: Vec<Vec2>, r: f32) -> Self {
@@ -406,22 +426,69 @@ impl Palm {
                 (e, 1.0 / e.length_squared())
             })
             .collect();
-        Self { poly, edges, r }
+        let mut palm = Self {
+            poly,
+            edges,
+            r,
+            tiles: Vec::new(),
+            tile_edges: Vec::new(),
+            tile_origin: Vec2::ZERO,
+            tile_n: [0, 0],
+        };
+        let (lo, hi) = palm.extent();
+        let margin = Vec2::splat(2.0 * r + 20.0);
+        palm.tile_origin = lo - margin;
+        let size = hi - lo + 2.0 * margin;
+        palm.tile_n = [(size.x / TILE).ceil() as i32, (size.y / TILE).ceil() as i32];
+        let rho = TILE * std::f32::consts::FRAC_1_SQRT_2;
+        for j in 0..palm.tile_n[1] {
+            for i in 0..palm.tile_n[0] {
+                let c = palm.tile_origin + (Vec2::new(i as f32, j as f32) + 0.5) * TILE;
+                let d: Vec<f32> = (0..n).map(|e| palm.edge_distance2(e, c).sqrt()).collect();
+                let best = d.iter().fold(f32::MAX, |m, &v| m.min(v + rho));
+                let start = palm.tile_edges.len();
+                palm.tile_edges
+                    .extend((0..n).filter(|&e| d[e] - rho <= best).map(|e| e as u8));
+                let sd = palm.polygon_distance_full(c);
+                let sign = if sd < -rho {
+                    -1
+                } else if sd > rho {
+                    1
+                } else {
+                    0
+                };
+                palm.tiles
+                    .push((sign, start as u16, (palm.tile_edges.len() - start) as u16));
+            }
+        }
+        palm
     }
 
-    /// Signed distance to the outline polygon (negative inside), after
-    /// Quilez's `sdPolygon`.
-    fn polygon_distance(&self, p: Vec2) -> f32 {
+    fn extent(&self) -> (Vec2, Vec2) {
+        self.poly.iter().fold(
+            (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)),
+            |(lo, hi), &v| (lo.min(v), hi.max(v)),
+        )
+    }
+
+    /// Squared distance from `p` to edge `i` (from vertex `i` to `i - 1`).
+    #[inline]
+    fn edge_distance2(&self, i: usize, p: Vec2) -> f32 {
+        let (e, inv) = self.edges[i];
+        let w = p - self.poly[i];
+        (w - e * (w.dot(e) * inv).clamp(0.0, 1.0)).length_squared()
+    }
+
+    /// −1 inside the outline, 1 outside (crossing parity, after Quilez's
+    /// `sdPolygon`).
+    fn sign(&self, p: Vec2) -> f32 {
         let n = self.poly.len();
-        let mut d = (p - self.poly[0]).length_squared();
         let mut s = 1.0f32;
         for i in 0..n {
             let vi = self.poly[i];
             let vj = self.poly[(i + n - 1) % n];
-            let (e, inv) = self.edges[i];
+            let e = self.edges[i].0;
             let w = p - vi;
-            let b = w - e * (w.dot(e) * inv).clamp(0.0, 1.0);
-            d = d.min(b.length_squared());
             let c0 = p.y >= vi.y;
             let c1 = p.y < vj.y;
             let c2 = e.x * w.y > e.y * w.x;
@@ -429,6 +496,32 @@ impl Palm {
                 s = -s;
             }
         }
+        s
+    }
+
+    fn polygon_distance_full(&self, p: Vec2) -> f32 {
+        let d = (0..self.poly.len()).fold(f32::MAX, |m, i| m.min(self.edge_distance2(i, p)));
+        self.sign(p) * d.sqrt()
+    }
+
+    /// Signed distance to the outline polygon (negative inside).
+    fn polygon_distance(&self, p: Vec2) -> f32 {
+        let g = (p - self.tile_origin) / TILE;
+        // Truncation is the floor for the coordinates kept.
+        let (i, j) = (g.x as i32, g.y as i32);
+        if g.x < 0.0 || g.y < 0.0 || i >= self.tile_n[0] || j >= self.tile_n[1] {
+            return self.polygon_distance_full(p);
+        }
+        let (sign, start, len) = self.tiles[(i + self.tile_n[0] * j) as usize];
+        let edges = &self.tile_edges[start as usize..(start + len) as usize];
+        let d = edges
+            .iter()
+            .fold(f32::MAX, |m, &e| m.min(self.edge_distance2(e as usize, p)));
+        let s = if sign == 0 {
+            self.sign(p)
+        } else {
+            f32::from(sign)
+        };
         s * d.sqrt()
     }
 
@@ -436,24 +529,19 @@ impl Palm {
         let d2 = self.polygon_distance(Vec2::new(p.x, p.y));
         let (zd, zp) = palm_surfaces(p.x, p.y);
         let zc = 0.5 * (zd + zp);
-        let t = (0.5 * (zp - zd)).max(1.0);
+        let t = (0.5 * (zp - zd)).max(PALM_MIN_HALF_THICKNESS);
         let zl = (p.z - zc).abs();
         let r = self.r;
-        // Thick: elongate the rounded outline; thin: squeeze it.
-        let (e, scale) = if t >= r {
-            (zl - (t - r), 1.0)
-        } else {
-            (zl * r / t, t / r)
-        };
+        // Squeeze the rounded outline to the thickness: its edge is then a
+        // half ellipse. The distance is exact in the plane (thick) or
+        // across it (thin) and a lower bound in the other direction.
+        let (e, scale) = (zl * r / t, (t / r).min(1.0));
         let d = d2.max(e).min(0.0) + Vec2::new(d2.max(0.0), e.max(0.0)).length() - r;
         d * scale
     }
 
     fn bound(&self) -> (Vec3, f32) {
-        let (lo, hi) = self.poly.iter().fold(
-            (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)),
-            |(lo, hi), &v| (lo.min(v), hi.max(v)),
-        );
+        let (lo, hi) = self.extent();
         let c = 0.5 * (lo + hi);
         let half = 0.5 * (hi - lo).length() + self.r;
         (Vec3::new(c.x, c.y, 0.0), (half * half + 25.0 * 25.0).sqrt())
@@ -464,7 +552,8 @@ impl Palm {
 fn spline(table: &[f32], start: f32, step: f32, x: f32) -> f32 {
     let n = table.len();
     let s = ((x - start) / step).clamp(0.0, (n - 1) as f32);
-    let i = (s.floor() as usize).min(n - 2);
+    // `s` is not negative: truncation is the floor.
+    let i = (s as usize).min(n - 2);
     let t = s - i as f32;
     let p0 = table[i.saturating_sub(1)];
     let p1 = table[i];
@@ -476,6 +565,20 @@ fn spline(table: &[f32], start: f32, step: f32, x: f32) -> f32 {
         + (p2 - p0) * t
         + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
         + (3.0 * (p1 - p2) + p3 - p0) * t3)
+}
+
+/// A smooth mound of height 1 at `c` with semi-axes `r` along the unit
+/// vector `dir` and across it, with a soft skirt (C², cubic in the squared
+/// distance).
+fn mound(p: Vec2, c: Vec2, dir: Vec2, r: Vec2) -> f32 {
+    let d = p - c;
+    let s = Vec2::new(d.dot(dir) / r.x, d.perp_dot(dir) / r.y).length_squared();
+    if s < 1.0 {
+        let t = 1.0 - s;
+        t * t * t
+    } else {
+        0.0
+    }
 }
 
 /// A smooth bump of height 1 at `c`, falling to 0 at distance `r`.
@@ -493,26 +596,37 @@ fn bump(p: Vec2, c: Vec2, r: f32) -> f32 {
 /// `(x, y)`.
 fn palm_surfaces(x: f32, y: f32) -> (f32, f32) {
     const DORSAL: [f32; 16] = [
-        -18.0, -18.0, -17.6, -16.8, -15.8, -15.0, -14.2, -13.4, -12.6, -11.9, -11.2, -10.4, -8.6,
-        -6.5, -5.5, -5.5,
+        -18.5, -18.5, -18.1, -17.4, -16.6, -15.9, -15.1, -14.3, -13.5, -12.8, -12.0, -11.3, -10.0,
+        -8.3, -6.8, -6.0,
     ];
     const PALMAR: [f32; 16] = [
-        17.0, 17.0, 16.5, 15.5, 14.0, 13.0, 12.4, 12.0, 12.0, 12.2, 12.6, 12.2, 9.2, 6.8, 5.5, 5.5,
+        17.5, 17.5, 17.2, 16.5, 15.3, 14.4, 13.8, 13.4, 13.4, 13.6, 13.8, 13.0, 9.6, 6.9, 5.5, 5.5,
     ];
     let p = Vec2::new(x, y);
-    let mut zd = spline(&DORSAL, -30.0, 10.0, y) + 0.0026 * (x + 5.0) * (x + 5.0);
-    let mut zp = spline(&PALMAR, -30.0, 10.0, y) - 0.0008 * (x + 5.0) * (x + 5.0);
+    // Transverse curvature, kept bounded beyond the palm's sides.
+    let xt = x.clamp(-52.0, 44.0) + 5.0;
+    let mut zd = spline(&DORSAL, -30.0, 10.0, y) + 0.0034 * xt * xt;
+    let mut zp = spline(&PALMAR, -30.0, 10.0, y) - 0.0008 * xt * xt;
     // The first web space, between the thumb and the index, is thin.
     let web = bump(p, Vec2::new(41.0, 67.0), 16.0);
     zd += 5.0 * web;
     zp -= 6.5 * web;
     // The thenar eminence.
-    let dx = p - Vec2::new(27.0, 29.0);
-    let (c, s) = (0.80f32, 0.60f32);
-    let th = Vec2::new((c * dx.x - s * dx.y) / 24.0, (s * dx.x + c * dx.y) / 36.0).length_squared();
-    if th < 1.0 {
-        zp += 9.0 * (1.0 - th) * (1.0 - th);
-    }
+    zp += 10.0
+        * mound(
+            p,
+            Vec2::new(27.0, 29.0),
+            Vec2::new(0.6, 0.8),
+            Vec2::new(42.0, 28.0),
+        );
+    // The hypothenar eminence.
+    zp += 6.0
+        * mound(
+            p,
+            Vec2::new(-31.0, 40.0),
+            Vec2::new(-0.05, 1.0),
+            Vec2::new(40.0, 17.0),
+        );
     // A slightly hollow palm centre.
     zp -= 1.0 * bump(p, Vec2::new(-4.0, 55.0), 28.0);
     (zd, zp)
@@ -535,21 +649,22 @@ impl Prim {
         }
     }
 
-    fn bound(&self) -> (Vec3, f32) {
+    /// A ball holding the primitive, and a factor `f` such that the value
+    /// is at least `f` times the distance to the ball.
+    fn bound(&self) -> (Vec3, f32, f32) {
         match self {
-            Prim::Cone(c) => c.bound(),
-            Prim::Ellipsoid(e) => (e.c, e.r_max),
-            Prim::Palm(m) => m.bound(),
+            Prim::Cone(c) => {
+                let (centre, r) = c.bound();
+                (centre, r, 0.9 * c.scale)
+            }
+            // Quilez's bound is at least r_min / r_max times the distance.
+            Prim::Ellipsoid(e) => (e.c, e.r_max, 0.95 * e.r_min / e.r_max),
+            Prim::Palm(m) => {
+                let (centre, r) = m.bound();
+                (centre, r, 0.95 * PALM_MIN_HALF_THICKNESS / m.r)
+            }
         }
     }
-}
-
-/// Quadratic polynomial smooth minimum with blend radius `k`; equals
-/// `min(a, b)` when `|a − b| ≥ k`.
-#[inline]
-fn smin(a: f32, b: f32, k: f32) -> f32 {
-    let h = (k - (a - b).abs()).max(0.0);
-    a.min(b) - h * h * (0.25 / k)
 }
 
 // ---------------------------------------------------------------------------
@@ -563,14 +678,34 @@ enum Op {
     Min(u16, u16, f32),
 }
 
+/// One smooth minimum of a compiled program: slots `a` and `b` with radius
+/// `k`, and `q = 1 / 4k`.
+#[derive(Clone, Copy, Debug)]
+struct Combine {
+    a: u16,
+    b: u16,
+    k: f32,
+    q: f32,
+}
+
+/// A compiled program: its primitives fill the first slots, then each
+/// combine fills the next; the last slot is the value.
+#[derive(Default)]
+struct Programs {
+    prims: Vec<u16>,
+    mins: Vec<Combine>,
+    /// Per program: start and length in `prims`, start and length in `mins`.
+    ranges: Vec<[u32; 4]>,
+}
+
 /// Largest program length.
 const MAX_OPS: usize = 128;
 /// Bound on how much faster than distance the primitives can change.
-const LIPSCHITZ: f32 = 1.3;
+const LIPSCHITZ: f32 = 1.2;
 
 struct HandSdf {
     prims: Vec<Prim>,
-    bounds: Vec<(Vec3, f32)>,
+    bounds: Vec<(Vec3, f32, f32)>,
     ops: Vec<Op>,
     lo: Vec3,
     hi: Vec3,
@@ -614,7 +749,9 @@ impl HandSdf {
         // Palm, wrist and eminences.
         let palm_outline = [
             (14.0, -18.0),
-            (17.0, 4.0),
+            (14.0, -6.0),
+            (16.0, 3.0),
+            (21.0, 12.0),
             (30.0, 26.0),
             (41.0, 45.0),
             (28.5, 57.0),
@@ -625,7 +762,11 @@ impl HandSdf {
             (-30.0, 89.0),
             (-38.0, 78.0),
             (-37.0, 45.0),
-            (-22.0, 4.0),
+            (-35.5, 30.0),
+            (-32.0, 16.0),
+            (-27.0, 6.0),
+            (-23.0, 0.0),
+            (-21.0, -6.0),
             (-20.0, -18.0),
         ];
         let palm = b.prim(Prim::Palm(Box::new(Palm::new(
@@ -636,22 +777,15 @@ impl HandSdf {
         let thumb = layout.frames[0];
         let t_cmc = j(JointId::ThumbCmc);
         let t_mcp = j(JointId::ThumbMcp);
-        let hypothenar = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-            Vec3::new(-31.0, 42.0, 4.0),
-            Vec3::new(-0.08, 1.0, 0.0),
-            Vec3::Z,
-            Vec3::new(30.0, 10.5, 12.0),
-        )));
-        body = b.min(body, hypothenar, 10.0);
         // The first dorsal interosseous, between the thumb and index
         // metacarpals on the back of the hand.
         let interosseous = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-            Vec3::new(30.0, 45.0, -3.0),
+            Vec3::new(30.0, 45.0, -2.0),
             Vec3::new(-0.45, 1.0, 0.0),
             Vec3::Z,
-            Vec3::new(20.0, 8.0, 9.0),
+            Vec3::new(22.0, 7.0, 11.0),
         )));
-        body = b.min(body, interosseous, 10.0);
+        body = b.min(body, interosseous, 14.0);
 
         // Fingers.
         let mut fingers = Vec::new();
@@ -669,10 +803,10 @@ impl HandSdf {
             let mut finger = b.min_all(&[s1, s2, s3], 0.0);
             let dlen = spec.lengths[3] + TIP_FLESH;
             let pad = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-                dip + fr.axis * (0.5 * dlen) + fr.pad * (0.33 * r2),
+                dip + fr.axis * (0.45 * dlen) + fr.pad * (0.33 * r2),
                 fr.axis,
                 fr.pad,
-                Vec3::new(0.55 * dlen + 1.0, 0.62 * r2, 0.78 * r2),
+                Vec3::new(0.45 * dlen, 0.62 * r2, 0.78 * r2),
             )));
             finger = b.min(finger, pad, 3.0);
             let pip_bump = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
@@ -714,10 +848,10 @@ impl HandSdf {
         let mut th = b.min_all(&[s1, s2, s3], 0.0);
         let dlen = THUMB_LENGTHS[2] + TIP_FLESH;
         let pad = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-            t_ip + thumb.axis * (0.5 * dlen) + thumb.pad * (0.33 * r2),
+            t_ip + thumb.axis * (0.45 * dlen) + thumb.pad * (0.33 * r2),
             thumb.axis,
             thumb.pad,
-            Vec3::new(0.55 * dlen + 1.0, 0.62 * r2, 0.78 * r2),
+            Vec3::new(0.45 * dlen, 0.62 * r2, 0.78 * r2),
         )));
         th = b.min(th, pad, 3.0);
         let ip_bump = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
@@ -730,10 +864,10 @@ impl HandSdf {
         b.min(hand, th, 12.0);
 
         assert!(b.ops.len() <= MAX_OPS);
-        let bounds: Vec<(Vec3, f32)> = b.prims.iter().map(Prim::bound).collect();
+        let bounds: Vec<(Vec3, f32, f32)> = b.prims.iter().map(Prim::bound).collect();
         let (lo, hi) = bounds.iter().fold(
             (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), &(c, r)| (lo.min(c - Vec3::splat(r)), hi.max(c + Vec3::splat(r))),
+            |(lo, hi), &(c, r, _)| (lo.min(c - Vec3::splat(r)), hi.max(c + Vec3::splat(r))),
         );
         Self {
             prims: b.prims,
@@ -744,36 +878,33 @@ impl HandSdf {
         }
     }
 
-    /// Runs a program at `p`.
+    /// Runs program `id` of `progs` at `p`.
     #[inline]
-    fn run(&self, tape: &[Op], p: Vec3) -> f32 {
-        let mut slots = [0.0f32; MAX_OPS];
-        for (i, op) in tape.iter().enumerate() {
-            slots[i] = match *op {
-                Op::Prim(j) => self.prims[j as usize].eval(p),
-                Op::Min(a, b, k) => {
-                    let (a, b) = (slots[a as usize], slots[b as usize]);
-                    if k > 0.0 {
-                        smin(a, b, k)
-                    } else {
-                        a.min(b)
-                    }
-                }
-            };
+    fn run(&self, progs: &Programs, id: usize, p: Vec3, slots: &mut [f32; MAX_OPS]) -> f32 {
+        let [ps, pl, ms, ml] = progs.ranges[id].map(|v| v as usize);
+        for (slot, &j) in slots.iter_mut().zip(&progs.prims[ps..ps + pl]) {
+            *slot = self.prims[j as usize].eval(p);
         }
-        slots[tape.len() - 1]
+        for (i, c) in progs.mins[ms..ms + ml].iter().enumerate() {
+            let (a, b) = (slots[c.a as usize], slots[c.b as usize]);
+            let h = (c.k - (a - b).abs()).max(0.0);
+            slots[pl + i] = a.min(b) - h * h * c.q;
+        }
+        slots[pl + ml - 1]
     }
 
     /// The full field at `p` (slow path; for tests).
     #[cfg(test)]
     fn eval(&self, p: Vec3) -> f32 {
-        self.run(&self.ops, p)
+        let mut progs = Programs::default();
+        self.prune(Vec3::ZERO, f32::INFINITY, &mut progs);
+        self.run(&progs, 0, p, &mut [0.0; MAX_OPS])
     }
 
     /// Appends to `out` the program pruned for the ball around `c` of radius
     /// `radius`: smooth minima whose operands cannot come within their blend
     /// radius of each other there are replaced by the smaller operand.
-    fn prune(&self, c: Vec3, radius: f32, out: &mut Vec<Op>) {
+    fn prune(&self, c: Vec3, radius: f32, out: &mut Programs) {
         let n = self.ops.len();
         let mut iv = [(0.0f32, 0.0f32); MAX_OPS];
         let mut alias = [0u16; MAX_OPS];
@@ -781,10 +912,10 @@ impl HandSdf {
         for (i, op) in self.ops.iter().enumerate() {
             match *op {
                 Op::Prim(j) => {
-                    let (bc, br) = self.bounds[j as usize];
-                    let to_ball = c.distance(bc) - br;
-                    iv[i] = if 0.8 * to_ball - radius > far_cut {
-                        (0.8 * to_ball - radius, f32::INFINITY)
+                    let (bc, br, f) = self.bounds[j as usize];
+                    let lower = f * (c.distance(bc) - br) - radius;
+                    iv[i] = if lower > far_cut {
+                        (lower, f32::INFINITY)
                     } else {
                         let d = self.prims[j as usize].eval(c);
                         (d - LIPSCHITZ * radius, d + LIPSCHITZ * radius)
@@ -817,30 +948,40 @@ impl HandSdf {
                 }
             }
         }
+        // Primitives first, then the combines in their (topological) order.
         let mut remap = [0u16; MAX_OPS];
-        let start = out.len();
+        let (ps, ms) = (out.prims.len(), out.mins.len());
         for i in 0..n {
-            if !live[i] {
-                continue;
+            if let (true, Op::Prim(j)) = (live[i], self.ops[i]) {
+                remap[i] = (out.prims.len() - ps) as u16;
+                out.prims.push(j);
             }
-            remap[i] = (out.len() - start) as u16;
-            out.push(match self.ops[i] {
-                Op::Prim(j) => Op::Prim(j),
-                Op::Min(a, b, k) => Op::Min(
-                    remap[alias[a as usize] as usize],
-                    remap[alias[b as usize] as usize],
-                    k,
-                ),
-            });
         }
+        let np = out.prims.len() - ps;
+        for i in 0..n {
+            if let (true, Op::Min(a, b, k), true) = (live[i], self.ops[i], alias[i] as usize == i) {
+                remap[i] = (np + out.mins.len() - ms) as u16;
+                // A plain minimum is a smooth one with a negligible radius.
+                let k = k.max(1e-4);
+                out.mins.push(Combine {
+                    a: remap[alias[a as usize] as usize],
+                    b: remap[alias[b as usize] as usize],
+                    k,
+                    q: 0.25 / k,
+                });
+            }
+        }
+        out.ranges
+            .push([ps, np, ms, out.mins.len() - ms].map(|v| v as u32));
     }
 }
 
 // ---------------------------------------------------------------------------
 // Sparse sampling grid and surface following.
 
-/// Block edge, in samples and in cells.
-const BS: i32 = 4;
+/// Block edge, in samples and in cells: `1 << BS_SHIFT`.
+const BS_SHIFT: i32 = 2;
+const BS: i32 = 1 << BS_SHIFT;
 /// Samples (and cells) per block.
 const BV: usize = (BS * BS * BS) as usize;
 const NONE: u32 = u32::MAX;
@@ -896,9 +1037,9 @@ struct Grid<'a> {
     /// Blocks per axis.
     nb: [i32; 3],
     block_of: Vec<u32>,
-    /// Per block: its pruned program as a range of `tape_ops`.
-    tapes: Vec<(u32, u32)>,
-    tape_ops: Vec<Op>,
+    /// Per block, its pruned program.
+    progs: Programs,
+    slots: [f32; MAX_OPS],
     /// Per block, `BV` sample values (NaN until evaluated).
     values: Vec<f32>,
     /// Per block, `BV` cell states (cells named by their lowest corner).
@@ -923,8 +1064,8 @@ impl<'a> Grid<'a> {
             n,
             nb,
             block_of: vec![NONE; (nb[0] * nb[1] * nb[2]) as usize],
-            tapes: Vec::new(),
-            tape_ops: Vec::new(),
+            progs: Programs::default(),
+            slots: [0.0; MAX_OPS],
             values: Vec::new(),
             states: Vec::new(),
             verts: Vec::new(),
@@ -938,28 +1079,33 @@ impl<'a> Grid<'a> {
 
     /// The block holding sample (or cell) `c`, created on first use, and the
     /// slot within it.
+    #[inline]
     fn slot(&mut self, c: [i32; 3]) -> (usize, usize) {
-        let b = [c[0] / BS, c[1] / BS, c[2] / BS];
+        debug_assert!(c.iter().all(|&v| v >= 0));
+        let b = c.map(|v| v >> BS_SHIFT);
         let bi = (b[0] + self.nb[0] * (b[1] + self.nb[1] * b[2])) as usize;
         let mut id = self.block_of[bi];
         if id == NONE {
-            id = self.tapes.len() as u32;
-            self.block_of[bi] = id;
-            // The block's samples and cells, and one cell of slack around
-            // them for projected vertices.
-            let centre = self.point([b[0] * BS, b[1] * BS, b[2] * BS])
-                + Vec3::splat(0.5 * BS as f32 * self.h);
-            let radius = (0.5 * BS as f32 + 1.5) * self.h * 3f32.sqrt();
-            let start = self.tape_ops.len();
-            self.sdf.prune(centre, radius, &mut self.tape_ops);
-            self.tapes
-                .push((start as u32, (self.tape_ops.len() - start) as u32));
-            self.values.extend(std::iter::repeat_n(f32::NAN, BV));
-            self.states.extend(std::iter::repeat_n(0u8, BV));
-            self.verts.extend(std::iter::repeat_n(NONE, BV));
+            id = self.new_block(bi, b);
         }
-        let local = (c[0] % BS + BS * (c[1] % BS + BS * (c[2] % BS))) as usize;
+        let m = BS - 1;
+        let local = ((c[0] & m) | (c[1] & m) << BS_SHIFT | (c[2] & m) << (2 * BS_SHIFT)) as usize;
         (id as usize, id as usize * BV + local)
+    }
+
+    #[cold]
+    fn new_block(&mut self, bi: usize, b: [i32; 3]) -> u32 {
+        let id = self.progs.ranges.len() as u32;
+        self.block_of[bi] = id;
+        // The program serves every point in the block's cube (queries use
+        // the block they fall in), with a little slack.
+        let centre = self.point(b.map(|v| v * BS)) + Vec3::splat(0.5 * BS as f32 * self.h);
+        let radius = (0.5 * BS as f32 + 0.1) * self.h * 3f32.sqrt();
+        self.sdf.prune(centre, radius, &mut self.progs);
+        self.values.extend(std::iter::repeat_n(f32::NAN, BV));
+        self.states.extend(std::iter::repeat_n(0u8, BV));
+        self.verts.extend(std::iter::repeat_n(NONE, BV));
+        id
     }
 
     fn value(&mut self, c: [i32; 3]) -> f32 {
@@ -968,11 +1114,8 @@ impl<'a> Grid<'a> {
         if !v.is_nan() {
             return v;
         }
-        let (start, len) = self.tapes[block];
         let p = self.point(c);
-        let v = self
-            .sdf
-            .run(&self.tape_ops[start as usize..(start + len) as usize], p);
+        let v = self.sdf.run(&self.progs, block, p, &mut self.slots);
         // Exact zeros would make a sample neither inside nor outside.
         let v = if v == 0.0 { 1e-6 } else { v };
         self.values[s] = v;
@@ -982,11 +1125,10 @@ impl<'a> Grid<'a> {
     /// The field at any point, through the program of the block there.
     fn field(&mut self, p: Vec3) -> f32 {
         let g = (p - self.origin) / self.h;
-        let c = [0, 1, 2].map(|a| (g[a].floor() as i32).clamp(0, self.n[a] - 1));
+        // Truncation is the floor here, negative values being clamped.
+        let c = [0, 1, 2].map(|a| (g[a] as i32).clamp(0, self.n[a] - 1));
         let (block, _) = self.slot(c);
-        let (start, len) = self.tapes[block];
-        self.sdf
-            .run(&self.tape_ops[start as usize..(start + len) as usize], p)
+        self.sdf.run(&self.progs, block, p, &mut self.slots)
     }
 
     fn state(&mut self, c: [i32; 3]) -> &mut u8 {
@@ -1070,6 +1212,8 @@ impl<'a> Grid<'a> {
         let mut cells = self.touched.clone();
         cells.retain(|&c| *self.state(c) == SURFACE);
         cells.sort_unstable_by_key(|c| (c[2], c[1], c[0]));
+        // A cell re-examined after a repair is recorded again.
+        cells.dedup();
         cells
     }
 }
@@ -1106,12 +1250,14 @@ fn critical_flip(mask: u32, v: &[f32; 8]) -> Option<usize> {
 /// directions is 3/2.
 const CELLS_PER_AREA: f32 = 1.5;
 /// First guess of the hand's surface area, mm².
-const AREA_GUESS: f32 = 45_000.0;
+const AREA_GUESS: f32 = 39_000.0;
+/// Grid spacing (mm) at which the modelled count of a coarse grid's missing
+/// detail reaches the whole count (see [`polygonize`]).
+const COARSE_FALLOFF: f32 = 34.0;
 
 /// Meshes the field with about `target` vertices. Returns positions (mm)
 /// and triangle indices.
 fn polygonize(sdf: &HandSdf, target: usize, seed: Vec3) -> (Vec<Vec3>, Vec<u32>) {
-    // Calibrate the spacing on a coarse pass: the count scales as 1/h².
     let count_at = |h: f32| {
         let mut g = Grid::new(sdf, h);
         let s = g.seed_cell(seed);
@@ -1119,15 +1265,19 @@ fn polygonize(sdf: &HandSdf, target: usize, seed: Vec3) -> (Vec<Vec3>, Vec<u32>)
         let n = g.surface_cells().len();
         (g, n)
     };
-    let h0 = (CELLS_PER_AREA * AREA_GUESS / 1500.0).sqrt();
+    // The count is about C / h² (C: 3/2 of the area) less the detail a
+    // coarse grid misses, modelled as C / H² with H = `COARSE_FALLOFF`;
+    // calibrate C on a quick coarse pass.
+    let t = target as f32;
+    let h0 = (CELLS_PER_AREA * AREA_GUESS / 800.0).sqrt();
     let (_, n0) = count_at(h0);
-    let mut h = h0 * (n0 as f32 / target as f32).sqrt();
-    let (mut grid, mut n) = count_at(h);
-    if (n as f32 / target as f32 - 1.0).abs() > 0.06 {
-        h *= (n as f32 / target as f32).sqrt();
-        (grid, n) = count_at(h);
+    let c = n0 as f32 / (1.0 / (h0 * h0) - 1.0 / (COARSE_FALLOFF * COARSE_FALLOFF));
+    let mut h = (c / (t + c / (COARSE_FALLOFF * COARSE_FALLOFF))).sqrt();
+    let (mut grid, n) = count_at(h);
+    if (n as f32 / t - 1.0).abs() > 0.08 {
+        h *= (n as f32 / t).sqrt();
+        (grid, _) = count_at(h);
     }
-    let _ = n;
     extract(&mut grid)
 }
 
@@ -1135,6 +1285,7 @@ fn extract(grid: &mut Grid) -> (Vec<Vec3>, Vec<u32>) {
     let h = grid.h;
     let cells = grid.surface_cells();
     let mut positions = Vec::with_capacity(cells.len());
+    let mut steps = Vec::with_capacity(cells.len());
     for (i, &c) in cells.iter().enumerate() {
         let (_, s) = grid.slot(c);
         grid.verts[s] = i as u32;
@@ -1151,7 +1302,20 @@ fn extract(grid: &mut Grid) -> (Vec<Vec3>, Vec<u32>) {
                 count += 1.0;
             }
         }
-        positions.push(grid.point(c) + sum / count * h);
+        let local = sum / count;
+        positions.push(grid.point(c) + local * h);
+        // The gradient of the trilinear interpolant there, for projecting.
+        let [x, y, z] = local.to_array();
+        let lerp2 = |a: f32, b: f32, c: f32, d: f32, s: f32, t: f32| {
+            (a * (1.0 - s) + b * s) * (1.0 - t) + (c * (1.0 - s) + d * s) * t
+        };
+        let g = Vec3::new(
+            lerp2(v[1] - v[0], v[3] - v[2], v[5] - v[4], v[7] - v[6], y, z),
+            lerp2(v[2] - v[0], v[3] - v[1], v[6] - v[4], v[7] - v[5], x, z),
+            lerp2(v[4] - v[0], v[5] - v[1], v[6] - v[2], v[7] - v[3], x, y),
+        ) / h;
+        let g2 = g.length_squared();
+        steps.push(if g2 > 1e-8 { g / g2 } else { Vec3::ZERO });
     }
 
     // One quad per sign-changing edge, counter-clockwise seen from outside.
@@ -1220,9 +1384,12 @@ fn extract(grid: &mut Grid) -> (Vec<Vec3>, Vec<u32>) {
             (p - Vec3::splat(h), p + Vec3::splat(2.0 * h))
         })
         .collect();
+    // Newton steps along the interpolated gradient: the smoothing moves
+    // vertices little and mostly along the surface, so its re-projections
+    // reuse it.
     let project = |grid: &mut Grid, positions: &mut [Vec3]| {
-        for (p, &(lo, hi)) in positions.iter_mut().zip(&boxes) {
-            *p = newton(grid, *p, h).clamp(lo, hi);
+        for ((p, &(lo, hi)), &step) in positions.iter_mut().zip(&boxes).zip(&steps) {
+            *p = (*p - step * grid.field(*p)).clamp(lo, hi);
         }
     };
     project(grid, &mut positions);
@@ -1251,32 +1418,6 @@ fn extract(grid: &mut Grid) -> (Vec<Vec3>, Vec<u32>) {
         }
     }
     (positions, indices)
-}
-
-/// One Newton step toward the zero set, with the value and gradient from
-/// four samples on a tetrahedron around `p`.
-fn newton(grid: &mut Grid, p: Vec3, h: f32) -> Vec3 {
-    let e = 0.05 * h;
-    const T: [Vec3; 4] = [
-        Vec3::new(1.0, -1.0, -1.0),
-        Vec3::new(-1.0, -1.0, 1.0),
-        Vec3::new(-1.0, 1.0, -1.0),
-        Vec3::new(1.0, 1.0, 1.0),
-    ];
-    let mut g = Vec3::ZERO;
-    let mut f = 0.0;
-    for t in T {
-        let v = grid.field(p + t * e);
-        g += t * v;
-        f += v;
-    }
-    let g = g / (4.0 * e);
-    let f = f * 0.25;
-    let g2 = g.length_squared();
-    if g2 < 1e-8 {
-        return p;
-    }
-    p - g * (f / g2)
 }
 
 #[cfg(test)]
@@ -1559,6 +1700,34 @@ mod tests {
     }
 
     #[test]
+    fn odd_resolutions_are_closed_manifolds() {
+        for target in [MIN_RESOLUTION, 1234, 4321, 11_111, 17_500] {
+            let (m, _) = generate(target);
+            let ratio = m.vertex_count() as f32 / target as f32;
+            assert!(
+                (0.85..=1.15).contains(&ratio),
+                "{} vertices for {target}",
+                m.vertex_count()
+            );
+            check_manifold(&m);
+        }
+    }
+
+    #[test]
+    fn palm_tiles_give_the_polygon_distance() {
+        let sdf = HandSdf::new(&Layout::new());
+        let Prim::Palm(palm) = &sdf.prims[0] else {
+            panic!("the first primitive is the palm")
+        };
+        for i in 0..4000 {
+            let f = i as f32;
+            let p = Vec2::new((f * 0.731).sin() * 90.0, 40.0 + (f * 0.377).cos() * 110.0);
+            let (fast, full) = (palm.polygon_distance(p), palm.polygon_distance_full(p));
+            assert!((fast - full).abs() < 1e-4, "at {p}: {fast} vs {full}");
+        }
+    }
+
+    #[test]
     fn pruned_programs_match_the_full_field() {
         let layout = Layout::new();
         let sdf = HandSdf::new(&layout);
@@ -1578,7 +1747,11 @@ mod tests {
                     let p = grid.point([i, j, l]) + jitter;
                     let full = sdf.eval(p);
                     if full.abs() < 15.0 {
-                        worst = worst.max((grid.field(p) - full).abs());
+                        let e = (grid.field(p) - full).abs();
+                        if e > 1.0 {
+                            eprintln!("p {p} full {full} pruned {}", grid.field(p));
+                        }
+                        worst = worst.max(e);
                     }
                 }
             }

@@ -241,6 +241,22 @@ test('the side toggle makes a left hand, and back', { timeout: 30_000 }, async (
   assertNoProblems();
 });
 
+test('the resolution select rebuilds the built-in hand', { timeout: 30_000 }, async () => {
+  const before = await page.evaluate(() => window.__sweephand.hand.vertexCount);
+  let n = await frames();
+  await page.getByTestId('resolution').selectOption('2000');
+  await waitForFrameAfter(n);
+  const coarse = await page.evaluate(() => window.__sweephand.hand.vertexCount);
+  assert.ok(coarse < before / 2, `resolution 2000 gave ${coarse} vertices (was ${before})`);
+  assert.equal(Number(await page.getByTestId('vertex-count').textContent()), coarse);
+  assertLooksLikeAHand(await skinStats('coarse'), 'coarse hand');
+  n = await frames();
+  await page.getByTestId('resolution').selectOption('7500');
+  await waitForFrameAfter(n);
+  assert.equal(await page.evaluate(() => window.__sweephand.hand.vertexCount), before);
+  assertNoProblems();
+});
+
 test('a broken .glb shows its error as text and keeps the hand', async () => {
   const before = await page.evaluate(() => window.__sweephand.hand.vertexCount);
   await page.getByTestId('glb-input').setInputFiles({
