@@ -767,19 +767,22 @@ impl BSplineSurface {
     /// `dir` is zero or anything is non-finite).
     ///
     /// Method: every knot-span patch lies in the convex hull of its
-    /// `(p+1)(q+1)` control points, so patches whose control-point bounding
-    /// box the ray misses are skipped. A patch that is hit is tessellated
-    /// into 8 × 8 cells; a cell's bounding box (its corners and centre,
-    /// widened by 1.5× the centre's deviation from the corners' mean) the
-    /// ray meets seeds Newton on the 3 × 3 system `S(u, v) − (o + t·dir)
-    /// = 0` (unknowns `u, v, t`, clamped to `[0, 1]²`), from where the ray
-    /// crosses the cell's two triangles (with some barycentric slack) or
-    /// else from the cell centre. Converged roots with `t ≥ 0` compete, the
-    /// smallest `t` wins; cells entered beyond the best `t` so far are
-    /// skipped. Two hits closer together than a cell (a ray grazing within
-    /// about 1/8 of a knot span) may resolve to either one, and a ray only
-    /// tangent to the surface may be reported as a miss. Meant for picking:
-    /// tens of µs.
+    /// `(p+1)(q+1)` control points, so only patches whose control-point
+    /// bounding box the ray meets are visited, nearest box entry first, and
+    /// none whose entry lies beyond the best hit so far. A visited patch is
+    /// tessellated into 8 × 8 cells (evaluated separably on a 17 × 17 grid
+    /// of corners and centres); each cell whose bounding box — corners and
+    /// centre, widened by 1.5× the centre's deviation from the corners'
+    /// mean — the ray meets seeds Newton on the 3 × 3 system
+    /// `S(u, v) − (o + t·dir) = 0` (unknowns `u, v, t`; `u, v` clamped to
+    /// `[0, 1]²`, so a root outside the domain does not converge) from
+    /// where the ray crosses the cell's two triangles (with some
+    /// barycentric slack), or else from the cell centre. Roots with
+    /// `t ≥ 0` (up to `f32` rounding: an origin on the surface gives 0)
+    /// compete and the smallest `t` wins. Two hits closer together than a
+    /// cell (a ray grazing within about 1/8 of a knot span) may resolve to
+    /// either one, and a ray only tangent to the surface may be reported as
+    /// a miss. Meant for picking: 10–30 µs for a 9 × 10 grid.
     #[must_use]
     pub fn raycast(&self, origin: Vec3, dir: Vec3) -> Option<(f32, f32, f32)> {
         if !(origin.is_finite() && dir.is_finite()) || dir == Vec3::ZERO {
@@ -1359,6 +1362,7 @@ mod tests {
         let (_, s) = plane();
         let (_, a, b) = plane_frame();
         let n = a.cross(b).normalize();
+        let (mut worst_uv, mut worst_d, mut near_uv) = (0.0f32, 0.0f32, 0.0f32);
         for (u0, v0) in params_grid(12) {
             for d in [-0.4, -0.01, 0.0, 0.003, 0.25, 2.0] {
                 let p = plane_point(u0, v0) + n * d;
@@ -1367,8 +1371,17 @@ mod tests {
                     (u - u0).abs() < 1e-5 && (v - v0).abs() < 1e-5 && (dd - d).abs() < 1e-5,
                     "({u0}, {v0}, {d}) → ({u}, {v}, {dd})"
                 );
+                if d.abs() <= 0.25 {
+                    near_uv = near_uv.max((u - u0).abs()).max((v - v0).abs());
+                }
+                worst_uv = worst_uv.max((u - u0).abs()).max((v - v0).abs());
+                worst_d = worst_d.max((dd - d).abs());
             }
         }
+        eprintln!(
+            "plane projection: max |Δu|, |Δv| = {worst_uv:e} ({near_uv:e} for |d| ≤ 0.25), \
+             max |Δd| = {worst_d:e}"
+        );
     }
 
     #[test]
@@ -1436,6 +1449,10 @@ mod tests {
         let (_, coarse) = cylinder(6, 7);
         let (_, fine) = cylinder(11, 13);
         let (e1, e2) = (cylinder_error(&coarse), cylinder_error(&fine));
+        eprintln!(
+            "cylinder radial error: 6×7 {e1:e}, 11×13 {e2:e}, ratio {:.1}",
+            e1 / e2
+        );
         assert!(e1 / e2 >= 8.0, "e(6×7) = {e1:e}, e(11×13) = {e2:e}");
         assert!(e1 < 2e-3 * CYL_R, "e(6×7) = {e1:e}");
         // Height is linear in the grid and reproduced.
@@ -1595,6 +1612,7 @@ mod tests {
         let mut rng = Lcg(7);
         let mut worst_excess = f32::NEG_INFINITY;
         let mut worst_gap = 0.0f32;
+        let mut best_gain = 0.0f32;
         for k in 0..150 {
             // Mostly near the surface, some far, some outside the domain.
             let spread = if k % 5 == 0 { 1.5 } else { 0.3 };
@@ -1611,6 +1629,7 @@ mod tests {
             let found = s.eval(u, v).distance(p);
             let bf = brute_force_distance(&s, p, 300);
             worst_excess = worst_excess.max(found - bf);
+            best_gain = best_gain.max(bf - found);
             assert!(
                 found <= bf + 1e-5,
                 "p = {p:?}: found {found}, brute force {bf}"
@@ -1627,7 +1646,8 @@ mod tests {
         }
         eprintln!(
             "wavy projection: max(found − brute force) = {worst_excess:e}, \
-             max(| |d| − |p − S| |) interior = {worst_gap:e}"
+             max(| |d| − |p − S| |) interior = {worst_gap:e}, \
+             max(brute force − found) = {best_gain:e}"
         );
     }
 
