@@ -189,6 +189,15 @@ fn the_fist_closes_every_fingertip_toward_the_palm() {
 }
 
 #[test]
+fn sides_are_right_or_found_from_the_geometry() {
+    let h = hands();
+    assert_eq!(h[0].1.side(), Side::Right);
+    assert_eq!(h[1].1.side(), Side::Left);
+    // The WebXR file's joint names carry no side: it is found from the thumb.
+    assert_eq!(h[2].1.side(), Side::Right);
+}
+
+#[test]
 fn limits_include_the_rest_pose_and_presets_clamp() {
     for (name, h) in hands() {
         for (i, spec) in DOFS.iter().enumerate() {

@@ -281,10 +281,10 @@ impl BSplineSurface {
     /// The surface through `grid` (row-major, `interp.rows() × interp.cols()`)
     /// at the parameters of `interp`.
     ///
-    /// As in the paper this is built from curves: first the curve through
-    /// each grid row (in `v`), then, across them, the curve through each
-    /// column of their control points (in `u`). Both are the matrix–vector
-    /// products of [`InterpolationMatrix::solve_into`].
+    /// It is built from curves: first the curve through each grid row (in
+    /// `v`), then, across them, the curve through each column of their
+    /// control points (in `u`). Both are the matrix–vector products of
+    /// [`InterpolationMatrix::solve_into`].
     ///
     /// # Panics
     ///

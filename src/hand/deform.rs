@@ -180,7 +180,6 @@ impl Hand {
     }
 
     /// Every DOF name, in a fixed order.
-    #[must_use]
     pub fn dof_names() -> impl Iterator<Item = &'static str> {
         DOFS.iter().map(|d| d.name)
     }
