@@ -331,7 +331,7 @@ impl<T: SplinePoint> CubicBSpline<T> {
     fn derivatives(&self, t: f32) -> [T; 3] {
         let t = clamp_param(t);
         let span = find_span(&self.knots, self.control.len(), self.degree, t);
-        let ders = ders_basis_funs(&self.knots, span, t, self.degree);
+        let ders = ders_basis_funs(&self.knots, span, t, self.degree, 2);
         ders.map(|basis| self.combine(span, &basis))
     }
 
@@ -629,7 +629,7 @@ fn invert(a: &mut [f64], n: usize) -> Vec<f64> {
 
 /// The real-number operations the basis recurrences need, so they run in
 /// `f64` when building the collocation matrix and in `f32` when evaluating.
-trait Real:
+pub(crate) trait Real:
     Copy
     + PartialOrd
     + Add<Output = Self>
@@ -662,14 +662,21 @@ impl Real for f64 {
 
 /// Knot span index `i` with `U[i] ≤ u < U[i+1]`, in `degree ..= n - 1`
 /// (P&T A2.1, by binary search); `u = 1` gives the last non-empty span.
+/// The knots may be stored in another precision than the arithmetic
+/// (`f32` knots, `f64` evaluation).
 #[inline]
-fn find_span<F: Real>(knots: &[F], n: usize, degree: usize, u: F) -> usize {
-    if u >= knots[n] {
+pub(crate) fn find_span<F: Real, K: Copy + Into<F>>(
+    knots: &[K],
+    n: usize,
+    degree: usize,
+    u: F,
+) -> usize {
+    if u >= knots[n].into() {
         return n - 1;
     }
     // knots[degree] = 0 and knots[n] = 1; the interior knots in between
     // that are ≤ u count how many spans u is past the first.
-    degree + knots[degree + 1..n].partition_point(|&k| k <= u)
+    degree + knots[degree + 1..n].partition_point(|&k| k.into() <= u)
 }
 
 /// The `degree + 1` non-zero basis functions `N_{span-p+j, p}(u)`,
@@ -696,22 +703,30 @@ fn basis_funs<F: Real>(knots: &[F], span: usize, u: F, degree: usize) -> [F; 4] 
     n
 }
 
-/// The non-zero basis functions and their first two derivatives at `u`:
-/// `ders[k][j] = d^k/du^k N_{span-p+j, p}(u)` (P&T A2.3 with `n = 2`).
-/// Derivatives of order above the degree are zero.
-fn ders_basis_funs(knots: &[f32], span: usize, u: f32, degree: usize) -> [[f32; 4]; 3] {
+/// The non-zero basis functions and their derivatives up to `order` (≤ 2)
+/// at `u`: `ders[k][j] = d^k/du^k N_{span-p+j, p}(u)` (P&T A2.3). Derivatives
+/// of order above the degree (or above `order`) are zero. `span` need not
+/// contain `u`: the span's polynomial piece is evaluated wherever `u` is.
+pub(crate) fn ders_basis_funs<F: Real, K: Copy + Into<F>>(
+    knots: &[K],
+    span: usize,
+    u: F,
+    degree: usize,
+    order: usize,
+) -> [[F; 4]; 3] {
+    let knots = |i: usize| -> F { knots[i].into() };
     let p = degree;
     // ndu: upper triangle (incl. diagonal) holds the basis functions of
     // every degree ≤ p, ndu[r][j] = N_{span-j+r, j}; the strict lower
     // triangle holds the knot differences used as denominators.
-    let mut ndu = [[0.0f32; 4]; 4];
-    let mut left = [0.0f32; 4];
-    let mut right = [0.0f32; 4];
-    ndu[0][0] = 1.0;
+    let mut ndu = [[F::ZERO; 4]; 4];
+    let mut left = [F::ZERO; 4];
+    let mut right = [F::ZERO; 4];
+    ndu[0][0] = F::ONE;
     for j in 1..=p {
-        left[j] = u - knots[span + 1 - j];
-        right[j] = knots[span + j] - u;
-        let mut saved = 0.0;
+        left[j] = u - knots(span + 1 - j);
+        right[j] = knots(span + j) - u;
+        let mut saved = F::ZERO;
         for r in 0..j {
             ndu[j][r] = right[r + 1] + left[j - r];
             let temp = ndu[r][j - 1] / ndu[j][r];
@@ -721,20 +736,20 @@ fn ders_basis_funs(knots: &[f32], span: usize, u: f32, degree: usize) -> [[f32; 
         ndu[j][j] = saved;
     }
 
-    let mut ders = [[0.0f32; 4]; 3];
+    let mut ders = [[F::ZERO; 4]; 3];
     for j in 0..=p {
         ders[0][j] = ndu[j][p];
     }
-    let nd = p.min(2);
+    let nd = p.min(order).min(2);
     for r in 0..=p {
         // a[s][j]: coefficients of the k-th derivative as a combination of
         // degree p-k basis functions (P&T eq. 2.10), two alternating rows.
-        let mut a = [[0.0f32; 4]; 2];
+        let mut a = [[F::ZERO; 4]; 2];
         let (mut s1, mut s2) = (0, 1);
-        a[0][0] = 1.0;
+        a[0][0] = F::ONE;
         for k in 1..=nd {
             let pk = p - k;
-            let mut d = 0.0;
+            let mut d = F::ZERO;
             if r >= k {
                 let rk = r - k;
                 a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
@@ -748,23 +763,23 @@ fn ders_basis_funs(knots: &[f32], span: usize, u: f32, degree: usize) -> [[f32; 
                 // r + j - k ≥ 0 since j ≥ k - r.
                 let rkj = r + j - k;
                 a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][rkj];
-                d += a[s2][j] * ndu[rkj][pk];
+                d = d + a[s2][j] * ndu[rkj][pk];
             }
             if r <= pk {
-                a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
-                d += a[s2][k] * ndu[r][pk];
+                a[s2][k] = (F::ZERO - a[s1][k - 1]) / ndu[pk + 1][r];
+                d = d + a[s2][k] * ndu[r][pk];
             }
             ders[k][r] = d;
             core::mem::swap(&mut s1, &mut s2);
         }
     }
     // Multiply by p! / (p - k)!.
-    let mut factor = f32::from_usize(p);
+    let mut factor = F::from_usize(p);
     for (k, row) in ders.iter_mut().enumerate().skip(1).take(nd) {
         for v in row.iter_mut().take(p + 1) {
-            *v *= factor;
+            *v = *v * factor;
         }
-        factor *= f32::from_usize(p - k);
+        factor = factor * F::from_usize(p - k);
     }
     ders
 }

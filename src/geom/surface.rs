@@ -31,7 +31,7 @@
 
 use glam::{DVec3, Vec3};
 
-use super::bspline::InterpolationMatrix;
+use super::bspline::{ders_basis_funs, find_span, InterpolationMatrix};
 
 /// Shortest gap between consecutive averaged parameters, as a fraction of
 /// the mean gap; shorter gaps (coincident grid lines) are widened to it so
@@ -1155,25 +1155,10 @@ fn ray_triangle(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64
     })
 }
 
-/// Knot span of `u` (P&T A2.1): `i` with `U[i] ≤ u < U[i+1]` in
-/// `degree ..= n − 1`, `u = 1` in the last non-empty span (as in
-/// `bspline.rs`).
-#[inline]
-fn find_span(knots: &[f32], n: usize, degree: usize, u: f64) -> usize {
-    if u >= f64::from(knots[n]) {
-        return n - 1;
-    }
-    degree + knots[degree + 1..n].partition_point(|&k| f64::from(k) <= u)
-}
-
 /// The knot span of `u` (clamped to `[0, 1]`) and the non-zero basis
 /// functions and their derivatives up to `order` (≤ 2), in `f64`:
-/// `ders[k][j] = d^k/du^k N_{span−p+j, p}(u)` (P&T A2.3); entries past the
-/// degree, and derivatives above `min(order, degree)`, are zero.
-///
-/// This is `bspline.rs`'s private `ders_basis_funs` in `f64` with an order
-/// cut-off; the surface needs the basis derivatives at arbitrary
-/// parameters, which `CubicBSpline` does not expose.
+/// `ders[k][j] = d^k/du^k N_{span−p+j, p}(u)` (P&T A2.3, shared with the
+/// curves in `bspline.rs`).
 fn basis_ders(
     knots: &[f32],
     n: usize,
@@ -1183,77 +1168,13 @@ fn basis_ders(
 ) -> (usize, [[f64; 4]; 3]) {
     let u = clamp_param64(u);
     let span = find_span(knots, n, degree, u);
-    (span, basis_in_span(knots, span, degree, u, order))
+    (span, ders_basis_funs(knots, span, u, degree, order))
 }
 
 /// [`basis_ders`] in a given non-empty knot span: the polynomial piece of
 /// that span, also evaluated at its ends (or beyond).
 fn basis_in_span(knots: &[f32], span: usize, degree: usize, u: f64, order: usize) -> [[f64; 4]; 3] {
-    let k = |i: usize| f64::from(knots[i]);
-    let p = degree;
-    // ndu: upper triangle (incl. diagonal) holds the basis functions of
-    // every degree ≤ p, ndu[r][j] = N_{span−j+r, j}; the strict lower
-    // triangle the knot differences used as denominators.
-    let mut ndu = [[0.0f64; 4]; 4];
-    let mut left = [0.0f64; 4];
-    let mut right = [0.0f64; 4];
-    ndu[0][0] = 1.0;
-    for j in 1..=p {
-        left[j] = u - k(span + 1 - j);
-        right[j] = k(span + j) - u;
-        let mut saved = 0.0;
-        for r in 0..j {
-            ndu[j][r] = right[r + 1] + left[j - r];
-            let temp = ndu[r][j - 1] / ndu[j][r];
-            ndu[r][j] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        ndu[j][j] = saved;
-    }
-
-    let mut ders = [[0.0f64; 4]; 3];
-    for (j, d) in ders[0].iter_mut().enumerate().take(p + 1) {
-        *d = ndu[j][p];
-    }
-    let nd = p.min(order).min(2);
-    for r in 0..=p {
-        // a[s][j]: coefficients of the k-th derivative as a combination of
-        // degree p−k basis functions (P&T eq. 2.10), two alternating rows.
-        let mut a = [[0.0f64; 4]; 2];
-        let (mut s1, mut s2) = (0, 1);
-        a[0][0] = 1.0;
-        for kk in 1..=nd {
-            let pk = p - kk;
-            let mut d = 0.0;
-            if r >= kk {
-                let rk = r - kk;
-                a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
-                d = a[s2][0] * ndu[rk][pk];
-            }
-            let j1 = if r + 1 >= kk { 1 } else { kk - r };
-            let j2 = if r <= pk + 1 { kk - 1 } else { p - r };
-            for j in j1..=j2 {
-                let rkj = r + j - kk;
-                a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][rkj];
-                d += a[s2][j] * ndu[rkj][pk];
-            }
-            if r <= pk {
-                a[s2][kk] = -a[s1][kk - 1] / ndu[pk + 1][r];
-                d += a[s2][kk] * ndu[r][pk];
-            }
-            ders[kk][r] = d;
-            core::mem::swap(&mut s1, &mut s2);
-        }
-    }
-    // Multiply by p! / (p − k)!.
-    let mut factor = p as f64;
-    for (kk, row) in ders.iter_mut().enumerate().skip(1).take(nd) {
-        for x in row.iter_mut().take(p + 1) {
-            *x *= factor;
-        }
-        factor *= (p - kk) as f64;
-    }
-    ders
+    ders_basis_funs(knots, span, u, degree, order)
 }
 
 #[cfg(test)]
