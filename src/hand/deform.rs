@@ -3,7 +3,9 @@
 //!
 //! One update: the skeleton articulates to the joint angles → the sweeps are
 //! rebuilt from it → every vertex is rebuilt from its sweeps by Eq. (1) and
-//! blended → normals are recomputed. Everything that does not depend on the
+//! blended → the palm-control surface is re-interpolated and the palm
+//! vertices rebuilt from it by Eq. (2), less their palm-line depth → normals
+//! are recomputed. Everything that does not depend on the
 //! pose (bindings, weights, welding) is computed once when the hand is made.
 
 use glam::Vec3;
@@ -14,9 +16,33 @@ use super::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
 use super::error::HandError;
 use super::gltf_import;
 use super::mesh::{compute_normals, Mesh, WeldMap};
+use super::palm::{self, Palm, PalmLine};
 use super::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
 use super::sweep::Sweep;
 use crate::geom::Frame;
+
+/// Switches of the deformation pipeline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Rebuild the palm from the palm-control surface (default on). Off, the
+    /// palm follows the sweeps alone and crushes as in the paper's Fig. 2(f).
+    pub palm_surface: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { palm_surface: true }
+    }
+}
+
+/// Names accepted by [`Hand::set_option`].
+pub const OPTION_NAMES: [&str; 1] = ["palmSurface"];
+
+/// Default width (half-width of the valley) and depth of the default hand's
+/// creases, metres.
+pub const CREASE_WIDTH: f32 = 0.0025;
+/// See [`CREASE_WIDTH`].
+pub const CREASE_DEPTH: f32 = 0.0012;
 
 /// A posable hand.
 #[derive(Debug, Clone)]
@@ -28,6 +54,8 @@ pub struct Hand {
     angles: Pose,
     sweeps: [Sweep; 5],
     bindings: Bindings,
+    palm: Palm,
+    options: Options,
     // Per-update state and output buffers, allocated once.
     frames: [Frame; BONE_COUNT],
     joints: [Vec3; JOINT_COUNT],
@@ -55,7 +83,12 @@ impl Hand {
             mesh.mirror_x();
             joints.mirror_x();
         }
-        Hand::from_mesh(mesh, joints, Some(side))
+        let mut hand = Hand::from_mesh(mesh, joints, Some(side))?;
+        for crease in palm::default_creases() {
+            hand.palm.add_line(&crease, CREASE_WIDTH, CREASE_DEPTH)?;
+        }
+        hand.update();
+        Ok(hand)
     }
 
     /// A rigged glTF 2.0 hand from the bytes of a `.glb` file.
@@ -85,7 +118,18 @@ impl Hand {
         }
         let n = mesh.positions.len();
         let weld = WeldMap::new(&mesh.positions);
+        let mut rest_normals = vec![0.0; 3 * n];
+        compute_normals(
+            &mesh.positions,
+            &mesh.indices,
+            &weld,
+            &mut vec![Vec3::ZERO; n],
+            &mut rest_normals,
+        );
+        let palm = Palm::new(&mesh, &rig, &bindings, &rest_normals)?;
         let mut hand = Hand {
+            palm,
+            options: Options::default(),
             angles: rig.rest_pose,
             weld,
             limits,
@@ -268,8 +312,78 @@ impl Hand {
         Ok(())
     }
 
+    /// The pipeline's switches.
+    #[must_use]
+    pub fn options(&self) -> Options {
+        self.options
+    }
+
+    /// Sets an option by name (see [`OPTION_NAMES`]); booleans are given as
+    /// 0 (off) or any other number (on). Takes effect at the next update.
+    pub fn set_option(&mut self, name: &str, value: f32) -> Result<(), HandError> {
+        if !value.is_finite() {
+            return Err(HandError::NotFinite(format!("option {name} = {value}")));
+        }
+        match name {
+            "palmSurface" => self.options.palm_surface = value != 0.0,
+            _ => {
+                return Err(HandError::UnknownName {
+                    kind: "option",
+                    name: name.to_string(),
+                    hint: format!("options are {}", OPTION_NAMES.join(", ")),
+                })
+            }
+        }
+        Ok(())
+    }
+
+    /// The palm-control surface.
+    #[must_use]
+    pub fn palm(&self) -> &Palm {
+        &self.palm
+    }
+
+    /// Adds a palm line (see [`Palm::add_line`]); `uv` holds `u, v` pairs.
+    /// Returns its id. The hand is unchanged on error.
+    pub fn add_palm_line(&mut self, uv: &[f32], width: f32, depth: f32) -> Result<u32, HandError> {
+        if uv.len() % 2 != 0 {
+            return Err(HandError::InvalidArgument(format!(
+                "palm line points come as u, v pairs; got {} numbers",
+                uv.len()
+            )));
+        }
+        let pts: Vec<glam::Vec2> = uv
+            .chunks_exact(2)
+            .map(|p| glam::Vec2::new(p[0], p[1]))
+            .collect();
+        self.palm.add_line(&pts, width, depth)
+    }
+
+    /// Removes a palm line by id.
+    pub fn remove_palm_line(&mut self, id: u32) -> Result<(), HandError> {
+        self.palm.remove_line(id)
+    }
+
+    /// Removes every palm line.
+    pub fn clear_palm_lines(&mut self) {
+        self.palm.clear_lines();
+    }
+
+    /// The palm lines.
+    #[must_use]
+    pub fn palm_lines(&self) -> &[PalmLine] {
+        self.palm.lines()
+    }
+
+    /// The `(u, v)` where a ray meets the posed palm surface (as of the last
+    /// update), if it does.
+    #[must_use]
+    pub fn pick_palm(&self, origin: Vec3, direction: Vec3) -> Option<glam::Vec2> {
+        self.palm.pick(origin, direction)
+    }
+
     /// Deforms the mesh to the current angles: skeleton → sweeps → Eq. (1)
-    /// and blending → normals. Allocates nothing.
+    /// and blending → palm surface and Eq. (2) → normals. Allocates nothing.
     pub fn update(&mut self) {
         self.rig
             .pose(&self.angles, &mut self.frames, &mut self.joints);
@@ -277,6 +391,14 @@ impl Hand {
             s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
         }
         binding::reconstruct(&self.bindings, &self.sweeps, &mut self.deformed);
+        if self.options.palm_surface {
+            self.palm.update(
+                &self.angles,
+                &self.frames,
+                &self.rig.hand,
+                &mut self.deformed,
+            );
+        }
         for (o, p) in self.positions.chunks_exact_mut(3).zip(&self.deformed) {
             o.copy_from_slice(&p.to_array());
         }

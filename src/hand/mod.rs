@@ -7,6 +7,8 @@
 //! - [`sweep`]: the five control sweeps (§Control Sweeps).
 //! - [`binding`]: binding vertices to sweeps and blending weights
 //!   (§Binding the Mesh Vertices, §Blending Sweeps).
+//! - [`palm`]: the palm-control surface and palm lines (§Palm Deformation,
+//!   §Palm Lines).
 //! - [`deform`]: the [`Hand`] that ties it together and deforms every update.
 //! - [`default_hand`]: the project's own procedurally generated hand.
 //! - [`gltf_import`]: rigged glTF 2.0 hands.
@@ -18,6 +20,7 @@ pub mod dof;
 pub mod error;
 pub mod gltf_import;
 pub mod mesh;
+pub mod palm;
 pub mod skeleton;
 pub mod sweep;
 #[cfg(test)]

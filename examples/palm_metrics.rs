@@ -1,0 +1,104 @@
+//! Palm measurements at `fist`, sweeps alone vs the palm-control surface:
+//! - crush: the thinnest the palm gets under the MCP line (palmar skin to
+//!   the back of the hand), against the same measure at rest;
+//! - step: the largest offset the palm stage puts between a palm vertex on
+//!   the palm region's border and its neighbour outside it.
+//! Run: `cargo run --release --example palm_metrics`.
+use glam::Vec3;
+use sweephand::hand::{Hand, Side};
+
+fn main() {
+    let webxr = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/hands/webxr-generic-hand-right.glb"
+    ))
+    .expect("WebXR hand");
+    for (name, mut h) in [
+        ("default", Hand::default_hand(Side::Right, 7500).unwrap()),
+        ("webxr", Hand::from_glb(&webxr).unwrap()),
+    ] {
+        h.clear_palm_lines();
+        let z = h.rig().hand.z_axis();
+        let rest = h.rest_mesh().positions.clone();
+        let n = rest.len();
+        let mut palm = vec![false; n];
+        for v in h.palm().vertex_indices() {
+            palm[v] = true;
+        }
+        // Neighbours across the palm region's border.
+        let mut border = vec![false; n];
+        for t in h.indices().chunks(3) {
+            for k in 0..3 {
+                let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+                if palm[a] != palm[b] {
+                    border[if palm[a] { a } else { b }] = true;
+                }
+            }
+        }
+        // Crush: the depth of flesh between each finger's metacarpal and
+        // the palmar skin just short of its MCP joint (palm vertices within
+        // 10 mm of the metacarpal's line, 5 to 20 mm short of the MCP).
+        let j = h.rig().rest_joints;
+        let bones = [(5usize, 6usize), (10, 11), (15, 16), (20, 21)];
+        let mut near: Vec<(usize, usize)> = Vec::new();
+        for (k, &(c, m)) in bones.iter().enumerate() {
+            let (a, b) = (j.positions[c], j.positions[m]);
+            let axis = (b - a).normalize();
+            for v in (0..n).filter(|&v| palm[v]) {
+                let s = (rest[v] - b).dot(axis);
+                let off = rest[v] - b - axis * s;
+                let lateral = (off - z * off.dot(z)).length();
+                if s < -0.005 && s > -0.02 && lateral < 0.01 {
+                    near.push((k, v));
+                }
+            }
+        }
+        let depth = |p: &[Vec3], frames: &[sweephand::geom::Frame]| -> f32 {
+            near.iter()
+                .map(|&(k, v)| {
+                    let f = frames[3 + 4 * k];
+                    let local = f.to_local(p[v]);
+                    (local.x * local.x + local.z * local.z).sqrt()
+                })
+                .fold(f32::INFINITY, f32::min)
+        };
+        let rest_frames = h.rig().rest_frames;
+        let thinnest_rest = depth(&rest, &rest_frames);
+        h.set_preset("fist").unwrap();
+        h.set_option("palmSurface", 0.0).unwrap();
+        h.update();
+        let sweeps = h.deformed().to_vec();
+        h.set_option("palmSurface", 1.0).unwrap();
+        h.update();
+        let surf = h.deformed().to_vec();
+        let mut frames = [sweephand::geom::Frame::IDENTITY; 19];
+        let mut joints = [Vec3::ZERO; 25];
+        h.rig().pose(h.angles(), &mut frames, &mut joints);
+        let step = (0..n)
+            .filter(|&v| border[v])
+            .map(|v| (surf[v] - sweeps[v]).length())
+            .fold(0.0f32, f32::max);
+        if let Some((d, v)) = (0..n)
+            .filter(|&v| border[v])
+            .map(|v| ((surf[v] - sweeps[v]).length(), v))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+        {
+            let (u, w, dd) = h.palm().surface().project(rest[v]);
+            eprintln!(
+                "  largest step {:.2} mm at vertex {v}, rest uv ({u:.2}, {w:.2}), d {:.1} mm",
+                d * 1e3,
+                dd * 1e3
+            );
+        }
+        let mean_step = (0..n)
+            .filter(|&v| border[v])
+            .map(|v| (surf[v] - sweeps[v]).length())
+            .sum::<f32>()
+            / border.iter().filter(|b| **b).count() as f32;
+        println!(
+            "{name}: {} palm vertices ({} on the border); thinnest flesh between a metacarpal and the palmar skin short of its MCP: rest {:.1} mm, fist sweeps alone {:.1} mm, fist with palm surface {:.1} mm; border step at fist: max {:.2} mm, mean {:.2} mm",
+            h.palm().vertex_count(), border.iter().filter(|b| **b).count(),
+            thinnest_rest * 1e3, depth(&sweeps, &frames) * 1e3, depth(&surf, &frames) * 1e3, step * 1e3, mean_step * 1e3
+        );
+    }
+}

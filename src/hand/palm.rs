@@ -1,0 +1,670 @@
+//! The palm-control surface (paper §Palm Deformation): a bicubic B-spline
+//! surface through 54 palm points that makes the palm bulge instead of
+//! crushing when the MCP joints and the thumb's CMC bend, and the palm lines
+//! drawn on it (§Palm Lines).
+//!
+//! **The 54 interpolation points** form a 6 × 9 grid over the palmar skin,
+//! chosen for any hand from its skeleton: rows run from the wrist (`u = 0`)
+//! to the MCP line (`u = 1`), denser toward the fingers' branching points;
+//! columns run from the thumb side (`v = 0`) to the little-finger side
+//! (`v = 1`), one through each MCP joint and one between each pair. Each
+//! point is where a ray from the bone plane toward the palm leaves the skin,
+//! stored as a point of a skin triangle (barycentric), so it follows the
+//! deformed skin exactly.
+//!
+//! **The 10 moving points** (Fig. 3(c)) sit in the crush area, two per
+//! finger just short of its MCP joint (rows 3 and 4 of the finger's column)
+//! and two over the thenar eminence for the thumb's CMC. A finger's two do
+//! not take their sweep-deformed positions (that is where the sweeps crush
+//! the palm): they ride rigidly with their metacarpal and rise along the
+//! palm's normal toward a predefined end position as the MCP approaches its
+//! limit, so the palm bulges locally. The thenar's two ride with the thenar
+//! flesh, which the thumb's metacarpal carries (their sweep-deformed
+//! position), and rise from there as the thumb opposes. The other 44 take their sweep-deformed positions, and the
+//! surface is re-interpolated every update at the rest parameters.
+//!
+//! **Binding, Eq. (2).** Every palm vertex is projected once, at rest, onto
+//! the surface: `(u, v, d)`, and rebuilt each update as
+//! `V = S(u, v) + d N(u, v)`, with the B-spline basis values at `(u, v)`
+//! precomputed (the paper's speed-up). A palm vertex is one that faces the
+//! palm side and projects inside the surface's domain.
+//!
+//! **Where we differ.** The paper does not blend the surface's result with
+//! the sweeps'. We fade it in over a narrow band along the palm region's
+//! border (and out where the thumb's sweep carries the skin: the first web
+//! and the thenar's radial side, which the thumb moves too far for a 6 × 9
+//! surface to follow between its points), so the border shows no step.
+//!
+//! **Palm lines** are strokes in `(u, v)` with a width and a maximum depth,
+//! a displacement map along `−N`. The depth at a vertex follows the paper's
+//! PalmLineDepth: `Depth_max × Σ (angle / max angle) × Wgt(V, S)` over the
+//! thumb's CMC (its palmar abduction) and the four MCP joints (flexion),
+//! with `Wgt` the vertex's sweep blending weight, times a smooth profile
+//! across the line's width. Angles are counted from the mesh's rest pose,
+//! `(angle − rest) / (max − rest)`, clamped to `[0, 1]`, so that the rest
+//! pose gives the modelled mesh back; for a hand modelled flat, as the
+//! paper's was, that is the paper's formula. The moving points' paths are
+//! parametrised the same way.
+
+use glam::{Vec2, Vec3};
+
+use super::binding::Bindings;
+use super::dof::{self, Axis, Joint, Pose};
+use super::error::HandError;
+use super::mesh::Mesh;
+use super::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START};
+use crate::geom::surface::SurfaceBasis;
+use crate::geom::{BSplineSurface, Frame, SurfaceInterpolation};
+
+/// Rows of the interpolation grid (wrist → MCP line).
+pub const ROWS: usize = 6;
+/// Columns of the interpolation grid (thumb side → little-finger side).
+pub const COLS: usize = 9;
+/// Row positions along the palm, denser near the fingers.
+const ROW_AT: [f32; ROWS] = [0.0, 0.3, 0.55, 0.75, 0.9, 1.0];
+
+/// Height of the bulge at the end of a moving point's path, as a fraction of
+/// the palm's thickness there: the fat pads under the MCP joints rise about
+/// a fifth of the palm's thickness in a fist (estimated from photographs of
+/// fists, as the paper's authors did from anatomy; not a measured figure).
+const RISE: [f32; 2] = [0.12, 0.2];
+/// The thenar eminence bulges as the thumb opposes.
+const THENAR_RISE: f32 = 0.12;
+
+/// Width (in `u`, `v`) of the band along the palm region's border over which
+/// the surface's result fades in; narrower along the MCP line, where the
+/// crush the surface removes is.
+const BAND: f32 = 0.15;
+/// See [`BAND`].
+const BAND_MCP: f32 = 0.06;
+
+/// The largest accepted line width and depth (metres).
+pub const MAX_LINE_WIDTH: f32 = 0.01;
+/// See [`MAX_LINE_WIDTH`].
+pub const MAX_LINE_DEPTH: f32 = 0.005;
+/// Spacing (in `(u, v)`) a stroke is resampled to.
+const STROKE_STEP: f32 = 0.01;
+
+/// A point on the skin: a triangle's corners and barycentric weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SkinPoint {
+    corners: [u32; 3],
+    weights: [f32; 3],
+}
+
+impl SkinPoint {
+    fn at(&self, p: &[Vec3]) -> Vec3 {
+        p[self.corners[0] as usize] * self.weights[0]
+            + p[self.corners[1] as usize] * self.weights[1]
+            + p[self.corners[2] as usize] * self.weights[2]
+    }
+}
+
+/// A moving interpolation point and its path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MovingPoint {
+    /// Grid index (`row * COLS + col`).
+    pub node: usize,
+    /// The joint whose bending raises it: a finger's MCP, or the thumb's CMC.
+    pub digit: Digit,
+    /// Rest position in the frame it rides with.
+    local: Vec3,
+    /// Rise at the end of the path, in that frame.
+    rise: Vec3,
+    /// Bone it rides with (`None`: its sweep-deformed skin point, with the
+    /// rise turned as the palm is).
+    bone: Option<usize>,
+}
+
+/// A palm vertex bound by Eq. (2).
+#[derive(Debug, Clone, Copy)]
+struct PalmVertex {
+    vertex: u32,
+    basis: SurfaceBasis,
+    d: f32,
+    /// Its sweep weights (thumb … little), for PalmLineDepth.
+    weights: [f32; 5],
+    /// Σ over lines of depth × profile: the depth at full activation.
+    line: f32,
+    /// `(u, v)`.
+    uv: Vec2,
+    /// How much of the surface's result it takes (1 inside, fading to 0 at
+    /// the palm region's border and where the thumb carries the skin).
+    blend: f32,
+}
+
+/// A palm line: a stroke on the palm surface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PalmLine {
+    /// Its id.
+    pub id: u32,
+    /// Points in `(u, v)`, resampled evenly.
+    pub points: Vec<Vec2>,
+    /// Half-width of the valley, metres.
+    pub width: f32,
+    /// Maximum depth (`Depth_max`), metres.
+    pub depth: f32,
+}
+
+/// The palm-control surface of one hand.
+#[derive(Debug, Clone)]
+pub struct Palm {
+    nodes: Vec<SkinPoint>,
+    moving: Vec<MovingPoint>,
+    is_moving: [bool; ROWS * COLS],
+    interp: SurfaceInterpolation,
+    surface: BSplineSurface,
+    rest_surface: BSplineSurface,
+    grid: Vec<Vec3>,
+    vertices: Vec<PalmVertex>,
+    /// Orientation of `S_u × S_v` relative to the palm's outward normal.
+    sign: f32,
+    lines: Vec<PalmLine>,
+    next_id: u32,
+    /// For PalmLineDepth and the moving paths, thumb first: the DOF, its
+    /// rest value and its maximum.
+    activation: [(usize, f32, f32); 5],
+}
+
+fn first_hit(mesh: &Mesh, origin: Vec3, dir: Vec3) -> Option<(f32, SkinPoint)> {
+    let mut best: Option<(f32, SkinPoint)> = None;
+    let p = &mesh.positions;
+    for tri in mesh.indices.chunks_exact(3) {
+        let (a, b, c) = (p[tri[0] as usize], p[tri[1] as usize], p[tri[2] as usize]);
+        // Möller–Trumbore.
+        let (e1, e2) = (b - a, c - a);
+        let h = dir.cross(e2);
+        let det = e1.dot(h);
+        if det.abs() < 1e-14 {
+            continue;
+        }
+        let s = origin - a;
+        let w1 = s.dot(h) / det;
+        if !(0.0..=1.0).contains(&w1) {
+            continue;
+        }
+        let q = s.cross(e1);
+        let w2 = dir.dot(q) / det;
+        if w2 < 0.0 || w1 + w2 > 1.0 {
+            continue;
+        }
+        let t = e2.dot(q) / det;
+        if t > 0.0 && best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((
+                t,
+                SkinPoint {
+                    corners: [tri[0], tri[1], tri[2]],
+                    weights: [1.0 - w1 - w2, w1, w2],
+                },
+            ));
+        }
+    }
+    best
+}
+
+fn smooth(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// Smooth valley profile across a line: 1 on the line, 0 at `width`.
+fn profile(dist: f32, width: f32) -> f32 {
+    let s = (dist / width).clamp(0.0, 1.0);
+    let a = 1.0 - s * s;
+    a * a
+}
+
+impl Palm {
+    /// Builds the palm surface of a hand at rest: chooses the grid, binds the
+    /// palm vertices. `weights` gives each vertex's sweep weights.
+    pub fn new(
+        mesh: &Mesh,
+        rig: &Rig,
+        bindings: &Bindings,
+        normals: &[f32],
+    ) -> Result<Palm, HandError> {
+        let rest = &rig.rest_pose;
+        use JointId::*;
+        let j = |id: JointId| rig.rest_joints.get(id);
+        let hand = rig.hand;
+        let z = hand.z_axis();
+        let wrist = hand.origin;
+        let (i, m, r, l) = (j(IndexMcp), j(MiddleMcp), j(RingMcp), j(LittleMcp));
+        let distal = [
+            i + (i - m) * 0.45,
+            i,
+            (i + m) * 0.5,
+            m,
+            (m + r) * 0.5,
+            r,
+            (r + l) * 0.5,
+            l,
+            l + (l - r) * 0.45,
+        ];
+        let y = hand.y_axis();
+        let reach = (m - wrist).dot(y);
+        let mut nodes = Vec::with_capacity(ROWS * COLS);
+        let mut rest_grid = Vec::with_capacity(ROWS * COLS);
+        let mut thickness = [0.0f32; ROWS * COLS];
+        for (row, &f) in ROW_AT.iter().enumerate() {
+            for (col, &d) in distal.iter().enumerate() {
+                // The palm narrows toward the wrist.
+                let lateral = (d - wrist) - y * (d - wrist).dot(y);
+                let proximal = wrist + y * (0.1 * reach) + lateral * 0.8;
+                let mut mid = proximal.lerp(d, f);
+                let centre = (wrist + y * (0.1 * reach)).lerp(m, f);
+                // An edge column may start just outside a slim palm: step in
+                // toward the centre line until the point is under the skin.
+                let mut hits = None;
+                for _ in 0..8 {
+                    if let (Some(up), Some(down)) =
+                        (first_hit(mesh, mid, z), first_hit(mesh, mid, -z))
+                    {
+                        hits = Some((up, down));
+                        break;
+                    }
+                    mid = mid.lerp(centre, 0.15);
+                }
+                let Some(((t_up, sp), (t_down, _))) = hits else {
+                    return Err(HandError::NotAHand(format!(
+                        "no palm skin in front of the palm's point {row},{col}: the mesh does not cover the palm"
+                    )));
+                };
+                thickness[row * COLS + col] = t_up + t_down;
+                rest_grid.push(sp.at(&mesh.positions));
+                nodes.push(sp);
+            }
+        }
+        let interp = SurfaceInterpolation::chord_length(&rest_grid, ROWS, COLS);
+        let surface = BSplineSurface::interpolate(&interp, &rest_grid);
+        let sign = if surface.normal(0.5, 0.5).dot(z) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+
+        // Moving points: two per finger short of its MCP, two on the thenar.
+        let mut moving = Vec::with_capacity(10);
+        let mut is_moving = [false; ROWS * COLS];
+        for (k, digit) in Digit::FINGERS.iter().enumerate() {
+            let col = 1 + 2 * k;
+            for (n, row) in [3usize, 4].into_iter().enumerate() {
+                let node = row * COLS + col;
+                let bone = BONE_START[digit.index()];
+                let frame = rig.rest_frames[bone];
+                let rise = surface.normal(interp.u_params()[row], interp.v_params()[col])
+                    * sign
+                    * RISE[n]
+                    * thickness[node];
+                moving.push(MovingPoint {
+                    node,
+                    digit: *digit,
+                    local: frame.to_local(rest_grid[node]),
+                    rise: frame.dir_to_local(rise),
+                    bone: Some(bone),
+                });
+                is_moving[node] = true;
+            }
+        }
+        for row in [1usize, 2] {
+            let node = row * COLS + 1;
+            let rise = surface.normal(interp.u_params()[row], interp.v_params()[1])
+                * sign
+                * THENAR_RISE
+                * thickness[node];
+            moving.push(MovingPoint {
+                node,
+                digit: Digit::Thumb,
+                local: hand.to_local(rest_grid[node]),
+                rise: hand.dir_to_local(rise),
+                bone: None,
+            });
+            is_moving[node] = true;
+        }
+
+        // Palm vertices: facing the palm side, projecting inside the domain,
+        // within the palm's half thickness of the surface.
+        let mut sorted = thickness;
+        sorted.sort_by(f32::total_cmp);
+        let half = 0.5 * sorted[ROWS * COLS / 2];
+        let mut vertices = Vec::new();
+        for (v, &p) in mesh.positions.iter().enumerate() {
+            let n = Vec3::from_slice(&normals[3 * v..3 * v + 3]);
+            let facing = n.dot(z);
+            if facing < 0.2 {
+                continue;
+            }
+            let (u, w, d) = surface.project(p);
+            let inside = u > 1e-4 && u < 1.0 - 1e-4 && w > 1e-4 && w < 1.0 - 1e-4;
+            if !inside || d.abs() > half {
+                continue;
+            }
+            let basis = surface.basis_at(u, w);
+            let mut weights = [0.0; 5];
+            for b in bindings.of(v) {
+                weights[b.sweep as usize] = b.weight;
+            }
+            let d = d * sign;
+            // Fade in from the border (a band of BAND in u, v) and out where
+            // the thumb's sweep carries the skin (the first web, the thenar's
+            // radial side): there the sweeps do not crush, and a 6 × 9
+            // surface cannot follow the thumb between its points.
+            let edge = (u / BAND)
+                .min((1.0 - u) / BAND_MCP)
+                .min(w / BAND)
+                .min((1.0 - w) / BAND);
+            let thumb = smooth((weights[0] - 0.25) / 0.5);
+            // Fade out too where the skin turns away from the palm side or
+            // lies far from the surface, so that no inner border is sharp.
+            let blend = smooth(edge)
+                * (1.0 - thumb)
+                * smooth((facing - 0.2) / 0.3)
+                * smooth((half - d.abs()) / (0.3 * half));
+            if blend <= 0.0 {
+                continue;
+            }
+            vertices.push(PalmVertex {
+                vertex: v as u32,
+                basis,
+                d,
+                weights,
+                line: 0.0,
+                uv: Vec2::new(u, w),
+                blend,
+            });
+        }
+        let entry = |d: Digit, joint: Joint, axis: Axis| {
+            let i = dof::find(d, joint, axis).expect("a DOF of the paper's formula");
+            (i, rest[i], dof::DOFS[i].max_deg.to_radians())
+        };
+        let activation = [
+            entry(Digit::Thumb, Joint::Cmc, Axis::Abd),
+            entry(Digit::Index, Joint::Mcp, Axis::Flex),
+            entry(Digit::Middle, Joint::Mcp, Axis::Flex),
+            entry(Digit::Ring, Joint::Mcp, Axis::Flex),
+            entry(Digit::Little, Joint::Mcp, Axis::Flex),
+        ];
+        Ok(Palm {
+            nodes,
+            moving,
+            is_moving,
+            rest_surface: surface.clone(),
+            surface,
+            interp,
+            grid: rest_grid,
+            vertices,
+            sign,
+            lines: Vec::new(),
+            next_id: 1,
+            activation,
+        })
+    }
+
+    /// Number of vertices bound to the palm surface.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.vertices.len()
+    }
+
+    /// Indices of the palm vertices.
+    pub fn vertex_indices(&self) -> impl Iterator<Item = usize> + '_ {
+        self.vertices.iter().map(|v| v.vertex as usize)
+    }
+
+    /// The moving points.
+    #[must_use]
+    pub fn moving(&self) -> &[MovingPoint] {
+        &self.moving
+    }
+
+    /// Whether grid point `i` moves on its own path.
+    #[must_use]
+    pub fn is_moving(&self, i: usize) -> bool {
+        self.is_moving[i]
+    }
+
+    /// The current interpolation points, row by row.
+    #[must_use]
+    pub fn grid(&self) -> &[Vec3] {
+        &self.grid
+    }
+
+    /// The current surface.
+    #[must_use]
+    pub fn surface(&self) -> &BSplineSurface {
+        &self.surface
+    }
+
+    /// The lines.
+    #[must_use]
+    pub fn lines(&self) -> &[PalmLine] {
+        &self.lines
+    }
+
+    /// How far each joint of PalmLineDepth is bent, in `[0, 1]`: thumb CMC
+    /// (palmar abduction), then the index … little MCPs (flexion).
+    #[must_use]
+    pub fn joint_activation(&self, pose: &Pose) -> [f32; 5] {
+        self.activation.map(|(dof, rest, max)| {
+            if max > rest {
+                ((pose[dof] - rest) / (max - rest)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The sweep weights of the palm vertices, with their mesh indices and
+    /// their line depth at full activation.
+    pub fn line_weights(&self) -> impl Iterator<Item = (usize, [f32; 5], f32)> + '_ {
+        self.vertices
+            .iter()
+            .map(|v| (v.vertex as usize, v.weights, v.line))
+    }
+
+    /// Deforms the palm: moves the interpolation points (44 from the skin,
+    /// 10 on their paths), re-interpolates the surface and rebuilds every
+    /// palm vertex by Eq. (2), minus its palm-line depth. Allocates nothing.
+    pub fn update(
+        &mut self,
+        pose: &Pose,
+        frames: &[Frame; BONE_COUNT],
+        hand: &Frame,
+        positions: &mut [Vec3],
+    ) {
+        for (i, node) in self.nodes.iter().enumerate() {
+            if !self.is_moving[i] {
+                self.grid[i] = node.at(positions);
+            }
+        }
+        let activation = self.joint_activation(pose);
+        for m in &self.moving {
+            let s = smooth(activation[m.digit.index()]);
+            self.grid[m.node] = match m.bone {
+                Some(b) => frames[b].to_world(m.local + m.rise * s),
+                None => self.nodes[m.node].at(positions) + hand.dir_to_world(m.rise) * s,
+            };
+        }
+        self.surface.update(&self.interp, &self.grid);
+        for pv in &self.vertices {
+            let (s, su, sv) = self.surface.eval_basis(&pv.basis);
+            let n = su.cross(sv).normalize_or_zero() * self.sign;
+            let mut depth = 0.0;
+            if pv.line > 0.0 {
+                let a: f32 = (0..5).map(|k| activation[k] * pv.weights[k]).sum();
+                depth = pv.line * a;
+            }
+            // The line's valley is cut at full depth, faded or not.
+            let p = &mut positions[pv.vertex as usize];
+            *p = p.lerp(s + n * pv.d, pv.blend) - n * depth;
+        }
+    }
+
+    /// Adds a line: `uv` are stroke points in `[0, 1]²` (points outside are
+    /// clipped into it), `width` the valley's half-width and `depth` its
+    /// maximum depth, in metres. Returns its id.
+    pub fn add_line(&mut self, uv: &[Vec2], width: f32, depth: f32) -> Result<u32, HandError> {
+        if uv.len() < 2 {
+            return Err(HandError::InvalidArgument(format!(
+                "a palm line needs at least 2 points, got {}",
+                uv.len()
+            )));
+        }
+        if let Some(i) = uv.iter().position(|p| !p.is_finite()) {
+            return Err(HandError::NotFinite(format!(
+                "palm line point {i} is {}",
+                uv[i]
+            )));
+        }
+        if !(width.is_finite() && width > 0.0 && width <= MAX_LINE_WIDTH) {
+            return Err(HandError::InvalidArgument(format!(
+                "palm line width {width} m is outside (0, {MAX_LINE_WIDTH}] m"
+            )));
+        }
+        if !(depth.is_finite() && depth > 0.0 && depth <= MAX_LINE_DEPTH) {
+            return Err(HandError::InvalidArgument(format!(
+                "palm line depth {depth} m is outside (0, {MAX_LINE_DEPTH}] m"
+            )));
+        }
+        let points = resample(uv);
+        let id = self.next_id;
+        self.next_id += 1;
+        self.lines.push(PalmLine {
+            id,
+            points,
+            width,
+            depth,
+        });
+        self.refresh_lines();
+        Ok(id)
+    }
+
+    /// Removes a line by id.
+    pub fn remove_line(&mut self, id: u32) -> Result<(), HandError> {
+        let i = self.lines.iter().position(|l| l.id == id).ok_or_else(|| {
+            HandError::InvalidArgument(format!("there is no palm line with id {id}"))
+        })?;
+        self.lines.remove(i);
+        self.refresh_lines();
+        Ok(())
+    }
+
+    /// Removes every line.
+    pub fn clear_lines(&mut self) {
+        self.lines.clear();
+        self.refresh_lines();
+    }
+
+    /// Replaces every line (used to restore a saved state).
+    pub fn set_lines(&mut self, lines: Vec<PalmLine>) {
+        self.next_id = lines
+            .iter()
+            .map(|l| l.id + 1)
+            .max()
+            .unwrap_or(1)
+            .max(self.next_id);
+        self.lines = lines;
+        self.refresh_lines();
+    }
+
+    /// Recomputes each vertex's full-activation line depth, measuring the
+    /// distance to each stroke on the rest surface, in metres.
+    fn refresh_lines(&mut self) {
+        let rest = &self.rest_surface;
+        let strokes: Vec<(Vec<Vec3>, f32, f32)> = self
+            .lines
+            .iter()
+            .map(|l| {
+                (
+                    l.points.iter().map(|p| rest.eval(p.x, p.y)).collect(),
+                    l.width,
+                    l.depth,
+                )
+            })
+            .collect();
+        for pv in &mut self.vertices {
+            let p = rest.eval(pv.uv.x, pv.uv.y);
+            let mut depth = 0.0f32;
+            for (pts, width, d) in &strokes {
+                let mut dist = f32::INFINITY;
+                for w in pts.windows(2) {
+                    let ab = w[1] - w[0];
+                    let s = ((p - w[0]).dot(ab) / ab.length_squared().max(1e-20)).clamp(0.0, 1.0);
+                    dist = dist.min((w[0] + ab * s - p).length());
+                }
+                depth = depth.max(d * profile(dist, *width));
+            }
+            pv.line = depth;
+        }
+    }
+
+    /// The `(u, v)` where a ray first meets the current palm surface.
+    #[must_use]
+    pub fn pick(&self, origin: Vec3, dir: Vec3) -> Option<Vec2> {
+        if !origin.is_finite() || !dir.is_finite() || dir.length_squared() == 0.0 {
+            return None;
+        }
+        self.surface
+            .raycast(origin, dir.normalize())
+            .map(|(u, v, _)| Vec2::new(u, v))
+    }
+
+    /// The parameters of the grid's rows and columns.
+    #[must_use]
+    pub fn params(&self) -> (&[f32], &[f32]) {
+        (self.interp.u_params(), self.interp.v_params())
+    }
+}
+
+/// Clips a stroke into `[0, 1]²` and resamples it at even spacing along its
+/// length, so a line drawn fast (few points) or slow (many) is the same.
+fn resample(uv: &[Vec2]) -> Vec<Vec2> {
+    let pts: Vec<Vec2> = uv.iter().map(|p| p.clamp(Vec2::ZERO, Vec2::ONE)).collect();
+    let length: f32 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+    if length < 1e-6 {
+        return vec![pts[0], pts[0]];
+    }
+    let n = ((length / STROKE_STEP).ceil() as usize).max(1);
+    let mut out = Vec::with_capacity(n + 1);
+    let mut seg = 0;
+    let mut walked = 0.0;
+    for k in 0..=n {
+        let target = length * k as f32 / n as f32;
+        while seg + 1 < pts.len() - 1 && walked + (pts[seg + 1] - pts[seg]).length() < target {
+            walked += (pts[seg + 1] - pts[seg]).length();
+            seg += 1;
+        }
+        let l = (pts[seg + 1] - pts[seg]).length();
+        let f = if l > 0.0 {
+            ((target - walked) / l).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        out.push(pts[seg].lerp(pts[seg + 1], f));
+    }
+    out
+}
+
+/// The three major creases of a palm, as strokes in `(u, v)` of the grid
+/// (`u` wrist → MCP line, `v` thumb side → little-finger side): the thenar
+/// crease curving around the thumb's base, and the proximal and distal
+/// transverse creases.
+#[must_use]
+pub fn default_creases() -> [Vec<Vec2>; 3] {
+    let v = |pts: &[(f32, f32)]| {
+        pts.iter()
+            .map(|&(u, v)| Vec2::new(u, v))
+            .collect::<Vec<_>>()
+    };
+    [
+        v(&[
+            (0.86, 0.14),
+            (0.7, 0.24),
+            (0.5, 0.3),
+            (0.3, 0.34),
+            (0.1, 0.4),
+        ]),
+        v(&[(0.84, 0.1), (0.78, 0.3), (0.7, 0.5), (0.62, 0.7)]),
+        v(&[(0.8, 0.95), (0.86, 0.75), (0.9, 0.55), (0.93, 0.38)]),
+    ]
+}
