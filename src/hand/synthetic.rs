@@ -41,10 +41,12 @@ pub fn joints() -> RestJoints {
     RestJoints { positions: p }
 }
 
-/// Skin vertices: rings around every bone and a grid over the palm's faces.
+/// Skin: a triangulated tube around every phalanx and a two-faced slab for
+/// the palm. Not closed; enough to exercise binding, posing and the palm.
 pub fn mesh(j: &RestJoints) -> Mesh {
     use JointId::*;
     let mut pos = Vec::new();
+    let mut indices = Vec::new();
     let digits: [&[JointId]; 5] = [
         &[ThumbMcp, ThumbIp, ThumbTip],
         &[IndexMcp, IndexPip, IndexDip, IndexTip],
@@ -52,35 +54,62 @@ pub fn mesh(j: &RestJoints) -> Mesh {
         &[RingMcp, RingPip, RingDip, RingTip],
         &[LittleMcp, LittlePip, LittleDip, LittleTip],
     ];
+    const RING: u32 = 12;
     for chain in digits {
         for w in chain.windows(2) {
             let (a, b) = (j.get(w[0]), j.get(w[1]));
             let axis = (b - a).normalize();
             let u = axis.cross(Vec3::Z).normalize();
             let v = axis.cross(u);
+            let base = pos.len() as u32;
             for s in 0..8 {
                 let c = a.lerp(b, s as f32 / 8.0);
-                for k in 0..12 {
-                    let th = k as f32 / 12.0 * std::f32::consts::TAU;
+                for k in 0..RING {
+                    let th = k as f32 / RING as f32 * std::f32::consts::TAU;
                     pos.push(c + (u * th.cos() + v * th.sin()) * 0.0075);
+                }
+            }
+            for s in 0..7 {
+                for k in 0..RING {
+                    let (a0, a1) = (base + s * RING + k, base + s * RING + (k + 1) % RING);
+                    let (b0, b1) = (a0 + RING, a1 + RING);
+                    indices.extend_from_slice(&[a0, b0, a1, a1, b0, b1]);
                 }
             }
         }
     }
-    // Palm slab faces between the CMC line and the MCP line.
-    for iy in 0..12 {
-        for ix in 0..12 {
-            let fx = ix as f32 / 11.0;
-            let fy = iy as f32 / 11.0;
-            let x = 0.03 - 0.065 * fx;
-            let y = 0.015 + 0.07 * fy;
+    // Palm slab faces from the wrist to the MCP line.
+    const N: u32 = 12;
+    let base = pos.len() as u32;
+    for iy in 0..N {
+        for ix in 0..N {
+            let fx = ix as f32 / (N - 1) as f32;
+            let fy = iy as f32 / (N - 1) as f32;
+            let x = 0.032 - 0.07 * fx;
+            let y = -0.005 + 0.092 * fy;
             pos.push(Vec3::new(x, y, 0.013));
             pos.push(Vec3::new(x, y, -0.011));
         }
     }
-    let n = pos.len() as u32;
-    // Triangles are irrelevant to binding; a fan keeps the mesh valid.
-    let indices = (1..n - 1).flat_map(|i| [0, i, i + 1]).collect();
+    for iy in 0..N - 1 {
+        for ix in 0..N - 1 {
+            let at = |x: u32, y: u32, side: u32| base + 2 * (y * N + x) + side;
+            let (p00, p10, p01, p11) = (
+                at(ix, iy, 0),
+                at(ix + 1, iy, 0),
+                at(ix, iy + 1, 0),
+                at(ix + 1, iy + 1, 0),
+            );
+            indices.extend_from_slice(&[p00, p10, p11, p00, p11, p01]);
+            let (d00, d10, d01, d11) = (
+                at(ix, iy, 1),
+                at(ix + 1, iy, 1),
+                at(ix, iy + 1, 1),
+                at(ix + 1, iy + 1, 1),
+            );
+            indices.extend_from_slice(&[d00, d11, d10, d00, d01, d11]);
+        }
+    }
     Mesh {
         positions: pos,
         indices,
