@@ -61,7 +61,9 @@ pub const ROWS: usize = 6;
 /// Columns of the interpolation grid (thumb side → little-finger side).
 pub const COLS: usize = 9;
 /// Row positions along the palm, denser near the fingers.
-const ROW_AT: [f32; ROWS] = [0.0, 0.3, 0.55, 0.75, 0.9, 1.0];
+const ROW_AT: [f32; ROWS] = [0.0, 0.3, 0.55, 0.72, 0.86, 1.0];
+/// How far the last row reaches onto a finger's proximal phalanx.
+const BEYOND: f32 = 0.15;
 
 /// Height of the bulge at the end of a moving point's path, as a fraction of
 /// the palm's thickness there: the fat pads under the MCP joints rise about
@@ -76,7 +78,7 @@ const THENAR_RISE: f32 = 0.12;
 /// crush the surface removes is.
 const BAND: f32 = 0.15;
 /// See [`BAND`].
-const BAND_MCP: f32 = 0.06;
+const BAND_MCP: f32 = 0.2;
 
 /// The largest accepted line width and depth (metres).
 pub const MAX_LINE_WIDTH: f32 = 0.01;
@@ -230,16 +232,24 @@ impl Palm {
         let z = hand.z_axis();
         let wrist = hand.origin;
         let (i, m, r, l) = (j(IndexMcp), j(MiddleMcp), j(RingMcp), j(LittleMcp));
+        // The last row reaches onto the fingers' bases (a quarter of the
+        // proximal phalanx past each MCP; the webs between them a tenth), so
+        // that the crush the surface removes, which is worst right at the
+        // MCP line, lies inside the surface and not on its border.
+        let on = |mcp: JointId, pip: JointId, f: f32| j(mcp) + (j(pip) - j(mcp)) * f;
+        let web = |a: JointId, ap: JointId, b: JointId, bp: JointId| {
+            (on(a, ap, 0.1) + on(b, bp, 0.1)) * 0.5
+        };
         let distal = [
-            i + (i - m) * 0.45,
-            i,
-            (i + m) * 0.5,
-            m,
-            (m + r) * 0.5,
-            r,
-            (r + l) * 0.5,
-            l,
-            l + (l - r) * 0.45,
+            on(IndexMcp, IndexPip, 0.1) + (i - m) * 0.45,
+            on(IndexMcp, IndexPip, BEYOND),
+            web(IndexMcp, IndexPip, MiddleMcp, MiddlePip),
+            on(MiddleMcp, MiddlePip, BEYOND),
+            web(MiddleMcp, MiddlePip, RingMcp, RingPip),
+            on(RingMcp, RingPip, BEYOND),
+            web(RingMcp, RingPip, LittleMcp, LittlePip),
+            on(LittleMcp, LittlePip, BEYOND),
+            on(LittleMcp, LittlePip, 0.1) + (l - r) * 0.45,
         ];
         let y = hand.y_axis();
         let reach = (m - wrist).dot(y);
@@ -409,6 +419,14 @@ impl Palm {
     /// Indices of the palm vertices.
     pub fn vertex_indices(&self) -> impl Iterator<Item = usize> + '_ {
         self.vertices.iter().map(|v| v.vertex as usize)
+    }
+
+    /// Each palm vertex's binding: mesh index, `(u, v)`, `d`, and how much
+    /// of the surface's result it takes.
+    pub fn bindings(&self) -> impl Iterator<Item = (usize, Vec2, f32, f32)> + '_ {
+        self.vertices
+            .iter()
+            .map(|v| (v.vertex as usize, v.uv, v.d, v.blend))
     }
 
     /// The moving points.
