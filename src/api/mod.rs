@@ -24,11 +24,80 @@ export interface HandOptions {
 }
 "#;
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS_PALM: &str = r#"
+/** Options for {@link Hand.addPalmLine}. */
+export interface PalmLineOptions {
+  /** Half-width of the valley in metres, (0, 0.01]; default 0.0025. */
+  width?: number;
+  /** Maximum depth (the paper's Depth_max) in metres, (0, 0.005]; default 0.0012. */
+  depth?: number;
+}
+/** A palm line as returned by {@link Hand.palmLines}. */
+export interface PalmLineInfo {
+  id: number;
+  /** Resampled stroke: u, v pairs in [0, 1]². */
+  uv: Float32Array;
+  width: number;
+  depth: number;
+}
+/** The palm-control surface, for drawing overlays ({@link Hand.palmSurfaceDebug}). */
+export interface PalmSurfaceDebug {
+  /** Grid size of the interpolation points: 6 rows (wrist → fingers) × 9 columns (thumb side → little finger). */
+  rows: number;
+  cols: number;
+  /** The 54 interpolation points, x, y, z each, row by row. */
+  points: Float32Array;
+  /** 1 for each of the 10 moving interpolation points, 0 for the others. */
+  moving: Uint8Array;
+  /** The surface sampled on a `samples` × `samples` grid of (u, v), x, y, z each. */
+  surface: Float32Array;
+  samples: number;
+}
+"#;
+
 #[wasm_bindgen]
 extern "C" {
     /// Options object for `Hand.default`.
     #[wasm_bindgen(typescript_type = "HandOptions")]
     pub type HandOptions;
+    /// Options object for `Hand.addPalmLine`.
+    #[wasm_bindgen(typescript_type = "PalmLineOptions")]
+    pub type PalmLineOptions;
+    /// The array `Hand.palmLines` returns.
+    #[wasm_bindgen(typescript_type = "PalmLineInfo[]")]
+    pub type PalmLineArray;
+    /// What `Hand.palmSurfaceDebug` returns.
+    #[wasm_bindgen(typescript_type = "PalmSurfaceDebug")]
+    pub type PalmSurfaceDebugInfo;
+}
+
+fn number_field(o: &JsValue, name: &str, default: f32) -> Result<f32, JsError> {
+    if !o.is_object() {
+        return Ok(default);
+    }
+    let v = Reflect::get(o, &name.into()).unwrap_or(JsValue::UNDEFINED);
+    if v.is_undefined() {
+        return Ok(default);
+    }
+    v.as_f64()
+        .map(|x| x as f32)
+        .ok_or_else(|| JsError::new(&format!("{name} must be a number")))
+}
+
+fn set(o: &js_sys::Object, key: &str, value: &JsValue) {
+    // Setting a property on a fresh plain object cannot fail.
+    let _ = Reflect::set(o, &key.into(), value);
+}
+
+fn vec3(a: &[f32], what: &str) -> Result<glam::Vec3, JsError> {
+    if a.len() != 3 {
+        return Err(JsError::new(&format!(
+            "{what} must have 3 numbers, not {}",
+            a.len()
+        )));
+    }
+    Ok(glam::Vec3::from_slice(a))
 }
 
 fn js_err(e: HandError) -> JsError {
@@ -215,5 +284,120 @@ impl JsHand {
     /// nothing.
     pub fn update(&mut self) {
         self.inner.update();
+    }
+
+    /// Sets a pipeline option: `palmSurface` (boolean, default true: the
+    /// palm-control surface; false shows the sweeps alone, whose palm
+    /// crushes). Takes effect at the next `update()`. Throws for an unknown
+    /// name.
+    #[wasm_bindgen(js_name = setOption)]
+    pub fn set_option(&mut self, name: &str, value: JsValue) -> Result<(), JsError> {
+        let v = if let Some(b) = value.as_bool() {
+            if b {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            value.as_f64().ok_or_else(|| {
+                JsError::new(&format!("option {name} needs a boolean or a number"))
+            })? as f32
+        };
+        self.inner.set_option(name, v).map_err(js_err)
+    }
+
+    /// Adds a palm line: a stroke of `u, v` pairs on the palm surface
+    /// (`u` from the wrist to the fingers, `v` from the thumb side to the
+    /// little-finger side, both in [0, 1]; points outside are clipped into
+    /// it), deepening as the thumb's CMC and the MCP joints bend (the paper's
+    /// PalmLineDepth). The stroke is resampled evenly, so a line drawn fast
+    /// or slow is the same. Returns its id. Throws, leaving the hand as it
+    /// was, for fewer than two points, NaN, or a width or depth out of range.
+    #[wasm_bindgen(js_name = addPalmLine)]
+    pub fn add_palm_line(
+        &mut self,
+        uv: &[f32],
+        options: Option<PalmLineOptions>,
+    ) -> Result<u32, JsError> {
+        let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+        let width = number_field(&o, "width", crate::hand::deform::CREASE_WIDTH)?;
+        let depth = number_field(&o, "depth", crate::hand::deform::CREASE_DEPTH)?;
+        self.inner.add_palm_line(uv, width, depth).map_err(js_err)
+    }
+
+    /// Removes a palm line by id. Throws for an unknown id.
+    #[wasm_bindgen(js_name = removePalmLine)]
+    pub fn remove_palm_line(&mut self, id: u32) -> Result<(), JsError> {
+        self.inner.remove_palm_line(id).map_err(js_err)
+    }
+
+    /// Removes every palm line (the default hand's creases too).
+    #[wasm_bindgen(js_name = clearPalmLines)]
+    pub fn clear_palm_lines(&mut self) {
+        self.inner.clear_palm_lines();
+    }
+
+    /// The palm lines: `{ id, uv, width, depth }` each.
+    #[wasm_bindgen(js_name = palmLines)]
+    pub fn palm_lines(&self) -> PalmLineArray {
+        let out = Array::new();
+        for l in self.inner.palm_lines() {
+            let o = js_sys::Object::new();
+            set(&o, "id", &l.id.into());
+            let uv: Vec<f32> = l.points.iter().flat_map(|p| [p.x, p.y]).collect();
+            set(&o, "uv", &Float32Array::from(&uv[..]).into());
+            set(&o, "width", &l.width.into());
+            set(&o, "depth", &l.depth.into());
+            out.push(&o);
+        }
+        out.unchecked_into()
+    }
+
+    /// Where a ray (origin and direction, 3 numbers each, in the hand's
+    /// coordinates) first meets the palm surface as of the last `update()`:
+    /// `[u, v]`, or `undefined` when it misses. For sketching palm lines
+    /// with a pointer.
+    #[wasm_bindgen(js_name = pickPalm)]
+    pub fn pick_palm(
+        &self,
+        origin: &[f32],
+        direction: &[f32],
+    ) -> Result<Option<Float32Array>, JsError> {
+        let (o, d) = (vec3(origin, "origin")?, vec3(direction, "direction")?);
+        Ok(self
+            .inner
+            .pick_palm(o, d)
+            .map(|uv| Float32Array::from(&[uv.x, uv.y][..])))
+    }
+
+    /// The palm-control surface as of the last `update()`, for overlays:
+    /// the 54 interpolation points (the 10 moving ones marked) and the
+    /// surface sampled on a grid.
+    #[wasm_bindgen(js_name = palmSurfaceDebug)]
+    pub fn palm_surface_debug(&self) -> PalmSurfaceDebugInfo {
+        let palm = self.inner.palm();
+        let o = js_sys::Object::new();
+        set(&o, "rows", &(crate::hand::palm::ROWS as u32).into());
+        set(&o, "cols", &(crate::hand::palm::COLS as u32).into());
+        let pts: Vec<f32> = palm.grid().iter().flat_map(|p| p.to_array()).collect();
+        set(&o, "points", &Float32Array::from(&pts[..]).into());
+        let moving: Vec<u8> = (0..pts.len() / 3)
+            .map(|i| u8::from(palm.is_moving(i)))
+            .collect();
+        set(&o, "moving", &js_sys::Uint8Array::from(&moving[..]).into());
+        const SAMPLES: usize = 17;
+        let mut surf = Vec::with_capacity(SAMPLES * SAMPLES * 3);
+        for i in 0..SAMPLES {
+            for k in 0..SAMPLES {
+                let (u, v) = (
+                    i as f32 / (SAMPLES - 1) as f32,
+                    k as f32 / (SAMPLES - 1) as f32,
+                );
+                surf.extend_from_slice(&palm.surface().eval(u, v).to_array());
+            }
+        }
+        set(&o, "surface", &Float32Array::from(&surf[..]).into());
+        set(&o, "samples", &(SAMPLES as u32).into());
+        o.unchecked_into()
     }
 }
