@@ -235,6 +235,14 @@ async function start() {
     throw new Error(`could not load the sweephand package from /pkg/ (run \`npm run build\`): ${err.message}`);
   }
   renderer = new Renderer(canvas);
+  // For tests and the console: the camera, and a redraw after changing the
+  // hand directly (`__sweephand.hand.setOption(...)`, then `refresh()`).
+  state.renderer = renderer;
+  state.refresh = () => {
+    state.hand.update();
+    uploadPose();
+    requestRedraw();
+  };
   resolutionEl.value = '7500';
   setHand(Hand.default({ side: 'right' }), 'default');
 }

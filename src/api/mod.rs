@@ -28,7 +28,7 @@ export interface HandOptions {
 const TS_PALM: &str = r#"
 /** Options for {@link Hand.addPalmLine}. */
 export interface PalmLineOptions {
-  /** Half-width of the valley in metres, (0, 0.01]; default 0.0025. */
+  /** Half-width of the valley in metres, (0, 0.01]; default 0.004. */
   width?: number;
   /** Maximum depth (the paper's Depth_max) in metres, (0, 0.005]; default 0.0012. */
   depth?: number;

@@ -40,7 +40,7 @@ pub const OPTION_NAMES: [&str; 1] = ["palmSurface"];
 
 /// Default width (half-width of the valley) and depth of the default hand's
 /// creases, metres.
-pub const CREASE_WIDTH: f32 = 0.0025;
+pub const CREASE_WIDTH: f32 = 0.004;
 /// See [`CREASE_WIDTH`].
 pub const CREASE_DEPTH: f32 = 0.0012;
 
