@@ -338,10 +338,16 @@ impl Palm {
         sorted.sort_by(f32::total_cmp);
         let half = 0.5 * sorted[ROWS * COLS / 2];
         let mut vertices = Vec::new();
+        // Only skin near the grid can project inside it within `half`.
+        let (lo, hi) = rest_grid.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        let (lo, hi) = (lo - Vec3::splat(half), hi + Vec3::splat(half));
         for (v, &p) in mesh.positions.iter().enumerate() {
             let n = Vec3::from_slice(&normals[3 * v..3 * v + 3]);
             let facing = n.dot(z);
-            if facing < 0.2 {
+            if facing < 0.2 || p.cmplt(lo).any() || p.cmpgt(hi).any() {
                 continue;
             }
             let (u, w, d) = surface.project(p);
