@@ -370,12 +370,9 @@ impl Palm {
                 .min(w / BAND)
                 .min((1.0 - w) / BAND);
             let thumb = smooth((weights[0] - 0.25) / 0.5);
-            // Fade out too where the skin turns away from the palm side or
-            // lies far from the surface, so that no inner border is sharp.
-            let blend = smooth(edge)
-                * (1.0 - thumb)
-                * smooth((facing - 0.2) / 0.3)
-                * smooth((half - d.abs()) / (0.3 * half));
+            // The fade depends on (u, v) and the thumb's weight only, both
+            // smooth over the skin, so neighbours take nearly the same share.
+            let blend = smooth(edge) * (1.0 - thumb);
             if blend <= 0.0 {
                 continue;
             }
