@@ -1,8 +1,9 @@
 //! Palm measurements at `fist`, sweeps alone vs the palm-control surface:
-//! - crush: the thinnest the palm gets under the MCP line (palmar skin to
-//!   the back of the hand), against the same measure at rest;
+//! - crush: the thinnest the flesh gets between a finger's metacarpal axis
+//!   and the palmar skin just short of its MCP joint, against rest;
 //! - step: the largest offset the palm stage puts between a palm vertex on
 //!   the palm region's border and its neighbour outside it.
+//!
 //! Run: `cargo run --release --example palm_metrics`.
 use glam::Vec3;
 use sweephand::hand::{Hand, Side};
