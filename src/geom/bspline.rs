@@ -787,15 +787,8 @@ pub(crate) fn ders_basis_funs<F: Real, K: Copy + Into<F>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::testing::assert_close;
     use core::f32::consts::{PI, TAU};
-
-    fn assert_close(a: Vec3, b: Vec3, tol: f32, what: &str) {
-        assert!(
-            (a - b).length() <= tol,
-            "{what}: {a:?} vs {b:?} (|Δ| = {:e})",
-            (a - b).length()
-        );
-    }
 
     /// Irregular but strictly increasing parameters on [0, 1].
     fn irregular_params(n: usize) -> Vec<f32> {

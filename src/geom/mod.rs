@@ -14,3 +14,19 @@ pub use bspline::{CubicBSpline, InterpolationMatrix};
 pub use frame::Frame;
 pub use quat_curve::{QuatCurve, QuatInterpolation};
 pub use surface::{BSplineSurface, SurfaceInterpolation};
+
+/// Helpers shared by the geometry tests.
+#[cfg(test)]
+pub(crate) mod testing {
+    use glam::Vec3;
+
+    /// Asserts `|a − b| ≤ tol`, naming `what`.
+    #[track_caller]
+    pub fn assert_close(a: Vec3, b: Vec3, tol: f32, what: &str) {
+        assert!(
+            (a - b).length() <= tol,
+            "{what}: {a:?} vs {b:?} (|Δ| = {:e})",
+            (a - b).length()
+        );
+    }
+}

@@ -860,8 +860,8 @@ impl BSplineSurface {
         for k in 0..M {
             us[k] = param(k, u0, u1);
             vs[k] = param(k, v0, v1);
-            bu[k] = basis_in_span(&self.knots_u, span_u, du, us[k], 0)[0];
-            bv[k] = basis_in_span(&self.knots_v, span_v, dv, vs[k], 0)[0];
+            bu[k] = ders_basis_funs(&self.knots_u, span_u, us[k], du, 0)[0];
+            bv[k] = ders_basis_funs(&self.knots_v, span_v, vs[k], dv, 0)[0];
         }
         // Separable evaluation on the (2N+1)² half-cell grid.
         let mut pts = [[DVec3::ZERO; M]; M];
@@ -1171,25 +1171,12 @@ fn basis_ders(
     (span, ders_basis_funs(knots, span, u, degree, order))
 }
 
-/// [`basis_ders`] in a given non-empty knot span: the polynomial piece of
-/// that span, also evaluated at its ends (or beyond).
-fn basis_in_span(knots: &[f32], span: usize, degree: usize, u: f64, order: usize) -> [[f64; 4]; 3] {
-    ders_basis_funs(knots, span, u, degree, order)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geom::bspline::CubicBSpline;
+    use crate::geom::testing::assert_close;
     use core::f32::consts::{FRAC_PI_2, FRAC_PI_4};
-
-    fn assert_close(a: Vec3, b: Vec3, tol: f32, what: &str) {
-        assert!(
-            (a - b).length() <= tol,
-            "{what}: {a:?} vs {b:?} (|Δ| = {:e})",
-            (a - b).length()
-        );
-    }
 
     /// Row-major grid from `f(r, c)`.
     fn grid(rows: usize, cols: usize, f: impl Fn(usize, usize) -> Vec3) -> Vec<Vec3> {
