@@ -60,12 +60,9 @@ fn at_rest_the_surface_gives_the_modelled_palm_back() {
     }
 }
 
-/// The issue asks that at `flat` the surface reproduce the palm within
-/// 0.1 mm. It does not yet: `flat` moves the thumb far from where these
-/// hands were modelled, and the surface follows the thenar only in part
-/// (measured: 1.5 mm on the default hand, 7.8 mm on the WebXR hand).
+/// At `flat` no joint of the palm's formula is bent: the moving points sit
+/// at their sweep-deformed positions, and the palm is the sweeps' palm.
 #[test]
-#[ignore = "open defect of the palm-surface issue: flat is not yet within 0.1 mm near the thenar"]
 fn at_flat_the_surface_gives_the_sweeps_palm_back() {
     for (name, mut h) in hands() {
         h.clear_palm_lines();

@@ -26,14 +26,18 @@
 //! **Binding, Eq. (2).** Every palm vertex is projected once, at rest, onto
 //! the surface: `(u, v, d)`, and rebuilt each update as
 //! `V = S(u, v) + d N(u, v)`, with the B-spline basis values at `(u, v)`
-//! precomputed (the paper's speed-up). A palm vertex is one that faces the
+//! precomputed (the paper's speed-up), plus a residual: how far the sweeps'
+//! own palm is from Eq. (2) on the surface through the 54 points at their
+//! sweep-deformed positions, `V_sweep − (S₀ + d N₀)`. The residual is what a
+//! 6 × 9 surface cannot represent of the sweeps' deformation (the thenar
+//! carried by the thumb, mostly); with it, a palm none of whose joints bend
+//! is exactly the sweeps' palm, and the bulge is the smooth difference the
+//! 10 moving points make. A palm vertex is one that faces the
 //! palm side and projects inside the surface's domain.
 //!
-//! **Where we differ.** The paper does not blend the surface's result with
-//! the sweeps'. We fade it in over a narrow band along the palm region's
-//! border (and out where the thumb's sweep carries the skin: the first web
-//! and the thenar's radial side, which the thumb moves too far for a 6 × 9
-//! surface to follow between its points), so the border shows no step.
+//! **Where we differ.** Besides the residual above, the surface's change is
+//! faded in over a band along the palm region's border, so the border shows
+//! no step.
 //!
 //! **Palm lines** are strokes in `(u, v)` with a width and a maximum depth,
 //! a displacement map along `−N`. The depth at a vertex follows the paper's
@@ -76,9 +80,9 @@ const THENAR_RISE: f32 = 0.12;
 /// Width (in `u`, `v`) of the band along the palm region's border over which
 /// the surface's result fades in; narrower along the MCP line, where the
 /// crush the surface removes is.
-const BAND: f32 = 0.15;
+const BAND: f32 = 0.2;
 /// See [`BAND`].
-const BAND_MCP: f32 = 0.2;
+const BAND_MCP: f32 = 0.3;
 
 /// The largest accepted line width and depth (metres).
 pub const MAX_LINE_WIDTH: f32 = 0.01;
@@ -156,8 +160,12 @@ pub struct Palm {
     is_moving: [bool; ROWS * COLS],
     interp: SurfaceInterpolation,
     surface: BSplineSurface,
+    /// The same surface through all 54 points at their sweep-deformed
+    /// positions: what Eq. (2) would give for the sweeps' own palm.
+    sweep_surface: BSplineSurface,
     rest_surface: BSplineSurface,
     grid: Vec<Vec3>,
+    sweep_grid: Vec<Vec3>,
     vertices: Vec<PalmVertex>,
     /// Orientation of `S_u × S_v` relative to the palm's outward normal.
     sign: f32,
@@ -361,18 +369,15 @@ impl Palm {
                 weights[b.sweep as usize] = b.weight;
             }
             let d = d * sign;
-            // Fade in from the border (a band of BAND in u, v) and out where
-            // the thumb's sweep carries the skin (the first web, the thenar's
-            // radial side): there the sweeps do not crush, and a 6 × 9
-            // surface cannot follow the thumb between its points.
+            // Fade in from the border (a band of BAND in u, v).
             let edge = (u / BAND)
                 .min((1.0 - u) / BAND_MCP)
                 .min(w / BAND)
                 .min((1.0 - w) / BAND);
-            let thumb = smooth((weights[0] - 0.25) / 0.5);
-            // The fade depends on (u, v) and the thumb's weight only, both
-            // smooth over the skin, so neighbours take nearly the same share.
-            let blend = smooth(edge) * (1.0 - thumb);
+
+            // The fade depends on (u, v) only, smooth over the skin, so
+            // neighbours take nearly the same share.
+            let blend = smooth(edge);
             if blend <= 0.0 {
                 continue;
             }
@@ -402,8 +407,10 @@ impl Palm {
             moving,
             is_moving,
             rest_surface: surface.clone(),
+            sweep_surface: surface.clone(),
             surface,
             interp,
+            sweep_grid: rest_grid.clone(),
             grid: rest_grid,
             vertices,
             sign,
@@ -494,30 +501,39 @@ impl Palm {
         positions: &mut [Vec3],
     ) {
         for (i, node) in self.nodes.iter().enumerate() {
-            if !self.is_moving[i] {
-                self.grid[i] = node.at(positions);
-            }
+            self.sweep_grid[i] = node.at(positions);
         }
+        self.grid.copy_from_slice(&self.sweep_grid);
         let activation = self.joint_activation(pose);
         for m in &self.moving {
             let s = smooth(activation[m.digit.index()]);
-            self.grid[m.node] = match m.bone {
-                Some(b) => frames[b].to_world(m.local + m.rise * s),
-                None => self.nodes[m.node].at(positions) + hand.dir_to_world(m.rise) * s,
+            let swept = self.sweep_grid[m.node];
+            // From the sweep-deformed point toward the predefined end of the
+            // path as the joint bends.
+            let end = match m.bone {
+                Some(b) => frames[b].to_world(m.local + m.rise),
+                None => swept + hand.dir_to_world(m.rise),
             };
+            self.grid[m.node] = swept.lerp(end, s);
         }
         self.surface.update(&self.interp, &self.grid);
+        self.sweep_surface.update(&self.interp, &self.sweep_grid);
         for pv in &self.vertices {
-            let (s, su, sv) = self.surface.eval_basis(&pv.basis);
-            let n = su.cross(sv).normalize_or_zero() * self.sign;
+            let (s1, su1, sv1) = self.surface.eval_basis(&pv.basis);
+            let (s0, su0, sv0) = self.sweep_surface.eval_basis(&pv.basis);
+            let n1 = su1.cross(sv1).normalize_or_zero() * self.sign;
+            let n0 = su0.cross(sv0).normalize_or_zero() * self.sign;
             let mut depth = 0.0;
             if pv.line > 0.0 {
                 let a: f32 = (0..5).map(|k| activation[k] * pv.weights[k]).sum();
                 depth = pv.line * a;
             }
-            // The line's valley is cut at full depth, faded or not.
+            // Eq. (2) on the posed surface, plus what the sweeps' palm differs
+            // from Eq. (2) on the surface through its own points: zero where
+            // the surface follows the sweeps, and all of the sweeps' palm
+            // when no palm joint bends.
             let p = &mut positions[pv.vertex as usize];
-            *p = p.lerp(s + n * pv.d, pv.blend) - n * depth;
+            *p += ((s1 + n1 * pv.d) - (s0 + n0 * pv.d)) * pv.blend - n1 * depth;
         }
     }
 
