@@ -511,7 +511,13 @@ impl Palm {
             // From the sweep-deformed point toward the predefined end of the
             // path as the joint bends.
             let end = match m.bone {
-                Some(b) => frames[b].to_world(m.local + m.rise),
+                // The sweeps crush the palm inward: correct the depth along
+                // the palm's normal only, and leave the skin's sideways
+                // motion (the thumb pulls on the web) to the sweeps.
+                Some(b) => {
+                    let normal = frames[b].dir_to_world(m.rise).normalize_or_zero();
+                    swept + normal * (frames[b].to_world(m.local + m.rise) - swept).dot(normal)
+                }
                 None => swept + hand.dir_to_world(m.rise),
             };
             self.grid[m.node] = swept.lerp(end, s);
