@@ -120,6 +120,10 @@ pub struct MovingPoint {
     /// Bone it rides with (`None`: its sweep-deformed skin point, with the
     /// rise turned as the palm is).
     bone: Option<usize>,
+    /// How much of its skin point its own digit's sweep carries: where
+    /// another digit (the thumb, at the web) also moves it, only this share
+    /// of the sweeps' displacement is the crush to correct.
+    own: f32,
 }
 
 /// A palm vertex bound by Eq. (2).
@@ -314,12 +318,24 @@ impl Palm {
                     * sign
                     * RISE[n]
                     * thickness[node];
+                let sp = nodes[node];
+                let own: f32 = (0..3)
+                    .map(|c| {
+                        let w = bindings
+                            .of(sp.corners[c] as usize)
+                            .iter()
+                            .find(|b| b.sweep as usize == digit.index())
+                            .map_or(0.0, |b| b.weight);
+                        sp.weights[c] * w
+                    })
+                    .sum();
                 moving.push(MovingPoint {
                     node,
                     digit: *digit,
                     local: frame.to_local(rest_grid[node]),
                     rise: frame.dir_to_local(rise),
                     bone: Some(bone),
+                    own,
                 });
                 is_moving[node] = true;
             }
@@ -336,6 +352,7 @@ impl Palm {
                 local: hand.to_local(rest_grid[node]),
                 rise: hand.dir_to_local(rise),
                 bone: None,
+                own: 1.0,
             });
             is_moving[node] = true;
         }
@@ -516,7 +533,9 @@ impl Palm {
                 // motion (the thumb pulls on the web) to the sweeps.
                 Some(b) => {
                     let normal = frames[b].dir_to_world(m.rise).normalize_or_zero();
-                    swept + normal * (frames[b].to_world(m.local + m.rise) - swept).dot(normal)
+                    swept
+                        + normal
+                            * ((frames[b].to_world(m.local + m.rise) - swept).dot(normal) * m.own)
                 }
                 None => swept + hand.dir_to_world(m.rise),
             };
