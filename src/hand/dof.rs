@@ -188,8 +188,9 @@ pub fn preset_degrees(name: &str) -> Option<&'static [(&'static str, f32)]> {
         ("little.dip.flex", 60.0),
     ];
     Some(match name {
-        // The thumb lies in the palm plane, radially abducted.
-        "flat" => &[("thumb.cmc.flex", -35.0)],
+        // A hand laid flat: the thumb radially abducted, a little in front
+        // of the palm plane.
+        "flat" => &[("thumb.cmc.flex", -35.0), ("thumb.cmc.abd", 10.0)],
         // Hume et al. 1990 functional ranges, eased: a hand at rest, hanging.
         "relaxed" => &[
             ("thumb.cmc.flex", -20.0),
