@@ -7,13 +7,26 @@ use glam::Vec3;
 use sweephand::hand::{Hand, Side};
 
 fn face_normals(p: &[Vec3], idx: &[u32]) -> Vec<Vec3> {
-    idx.chunks(3).map(|t| (p[t[1] as usize] - p[t[0] as usize]).cross(p[t[2] as usize] - p[t[0] as usize]).normalize_or_zero()).collect()
+    idx.chunks(3)
+        .map(|t| {
+            (p[t[1] as usize] - p[t[0] as usize])
+                .cross(p[t[2] as usize] - p[t[0] as usize])
+                .normalize_or_zero()
+        })
+        .collect()
 }
 
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "default".into());
     let mut h = if which == "webxr" {
-        Hand::from_glb(&std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/hands/webxr-generic-hand-right.glb")).expect("WebXR hand")).unwrap()
+        Hand::from_glb(
+            &std::fs::read(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../shared/hands/webxr-generic-hand-right.glb"
+            ))
+            .expect("WebXR hand"),
+        )
+        .unwrap()
     } else {
         Hand::default_hand(Side::Right, 7500).unwrap()
     };
@@ -38,7 +51,10 @@ fn main() {
                 folded[b] = true;
             }
         }
-        line.push(format!("{preset} {}", folded.iter().filter(|f| **f).count()));
+        line.push(format!(
+            "{preset} {}",
+            folded.iter().filter(|f| **f).count()
+        ));
     }
     println!("{which} ({} triangles): {}", n0.len(), line.join(", "));
 }
