@@ -183,9 +183,8 @@ struct Profile {
     t_mcp: f32,
     /// Beyond this `t` the digit's skin follows its own sweep alone.
     t_own: f32,
-    /// Up to this `t` the web keeps its full margin `at_full`.
+    /// Up to this `t` the web keeps its full margin, [`WEB_MARGIN`].
     t_full: f32,
-    at_full: f32,
     /// Margin at the MCP joint, in radii.
     at_mcp: f32,
     radius: f32,
@@ -199,10 +198,10 @@ impl Profile {
         let k = if t >= self.t_own {
             0.0
         } else if t >= self.t_full {
-            self.at_full * (self.t_own - t) / (self.t_own - self.t_full).max(1e-6)
+            WEB_MARGIN * (self.t_own - t) / (self.t_own - self.t_full).max(1e-6)
         } else if t >= self.t_mcp {
-            self.at_full
-                + (self.at_mcp - self.at_full) * (self.t_full - t)
+            WEB_MARGIN
+                + (self.at_mcp - WEB_MARGIN) * (self.t_full - t)
                     / (self.t_full - self.t_mcp).max(1e-6)
         } else if t >= half {
             self.at_mcp + (1.2 - self.at_mcp) * (self.t_mcp - t) / (self.t_mcp - half).max(1e-6)
@@ -251,7 +250,6 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         t_mcp: 0.0,
         t_own: 0.0,
         t_full: 0.0,
-        at_full: 0.0,
         at_mcp: 0.0,
         radius: 0.0,
     }; 5];
@@ -284,7 +282,6 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
             t_mcp,
             t_own: t_mcp + OWN_FROM * (t_next - t_mcp),
             t_full: t_mcp + WEB_TO * (t_next - t_mcp),
-            at_full: WEB_MARGIN,
             // The web between thumb and index is palm skin: it blends as
             // widely at the thumb's MCP as the palm does.
             at_mcp: if s.digit == Digit::Thumb {

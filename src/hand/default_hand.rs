@@ -736,6 +736,45 @@ impl Builder {
         }
         acc
     }
+
+    /// A digit through `joints` (base, two knuckles, tip joint): three
+    /// tapered round cones out to the skin beyond the tip, a pad on the
+    /// distal phalanx, and a dorsal bump over the joint `bump.0` (the PIP, or
+    /// the thumb's IP), inset `bump.1` and `bump.2` high (mm).
+    fn digit(
+        &mut self,
+        fr: DigitFrame,
+        joints: [Vec3; 4],
+        radii: [f32; 4],
+        flat: f32,
+        distal: f32,
+        bump: (usize, f32, f32),
+    ) -> u16 {
+        let [a, b, c, tip] = joints;
+        let [r0, r1, r2, r3] = radii;
+        let end = tip + fr.axis * (TIP_FLESH - r3);
+        let s1 = self.prim(Prim::Cone(RoundCone::new(a, b, r0, r1, fr.pad, flat)));
+        let s2 = self.prim(Prim::Cone(RoundCone::new(b, c, r1, r2, fr.pad, flat)));
+        let s3 = self.prim(Prim::Cone(RoundCone::new(c, end, r2, r3, fr.pad, flat)));
+        let mut digit = self.min_all(&[s1, s2, s3], 0.0);
+        let dlen = distal + TIP_FLESH;
+        let pad = self.prim(Prim::Ellipsoid(Ellipsoid::oriented(
+            c + fr.axis * (0.45 * dlen) + fr.pad * (0.33 * r2),
+            fr.axis,
+            fr.pad,
+            Vec3::new(0.45 * dlen, 0.62 * r2, 0.78 * r2),
+        )));
+        digit = self.min(digit, pad, 3.0);
+        let (k, inset, height) = bump;
+        let r = radii[k];
+        let knuckle = self.prim(Prim::Ellipsoid(Ellipsoid::oriented(
+            joints[k] - fr.pad * (r * flat - inset),
+            fr.axis,
+            fr.pad,
+            Vec3::new(6.5, height, 0.72 * r),
+        )));
+        self.min(digit, knuckle, 3.0)
+    }
 }
 
 impl HandSdf {
@@ -794,28 +833,15 @@ impl HandSdf {
             let fr = layout.frames[f + 1];
             let base = 5 + 5 * f;
             let [mcp, pip, dip, tip] = [1, 2, 3, 4].map(|k| layout.joints[base + k]);
-            let [r0, r1, r2, r3] = spec.radii;
-            let end = tip + fr.axis * (TIP_FLESH - r3);
-            let flat = FINGER_FLATTEN;
-            let s1 = b.prim(Prim::Cone(RoundCone::new(mcp, pip, r0, r1, fr.pad, flat)));
-            let s2 = b.prim(Prim::Cone(RoundCone::new(pip, dip, r1, r2, fr.pad, flat)));
-            let s3 = b.prim(Prim::Cone(RoundCone::new(dip, end, r2, r3, fr.pad, flat)));
-            let mut finger = b.min_all(&[s1, s2, s3], 0.0);
-            let dlen = spec.lengths[3] + TIP_FLESH;
-            let pad = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-                dip + fr.axis * (0.45 * dlen) + fr.pad * (0.33 * r2),
-                fr.axis,
-                fr.pad,
-                Vec3::new(0.45 * dlen, 0.62 * r2, 0.78 * r2),
-            )));
-            finger = b.min(finger, pad, 3.0);
-            let pip_bump = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-                pip - fr.pad * (r1 * flat - 3.4),
-                fr.axis,
-                fr.pad,
-                Vec3::new(6.5, 3.2, 0.72 * r1),
-            )));
-            finger = b.min(finger, pip_bump, 3.0);
+            let r0 = spec.radii[0];
+            let finger = b.digit(
+                fr,
+                [mcp, pip, dip, tip],
+                spec.radii,
+                FINGER_FLATTEN,
+                spec.lengths[3],
+                (1, 3.4, 3.2),
+            );
             fingers.push(finger);
             knuckles.push(b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
                 mcp - fr.pad * 5.0,
@@ -831,36 +857,15 @@ impl HandSdf {
         }
 
         // Thumb.
-        let t_ip = j(JointId::ThumbIp);
-        let t_tip = j(JointId::ThumbTip);
-        let [r0, r1, r2, r3] = THUMB_RADII;
-        let flat = THUMB_FLATTEN;
-        let t_end = t_tip + thumb.axis * (TIP_FLESH - r3);
-        let s1 = b.prim(Prim::Cone(RoundCone::new(
-            t_cmc, t_mcp, r0, r1, thumb.pad, flat,
-        )));
-        let s2 = b.prim(Prim::Cone(RoundCone::new(
-            t_mcp, t_ip, r1, r2, thumb.pad, flat,
-        )));
-        let s3 = b.prim(Prim::Cone(RoundCone::new(
-            t_ip, t_end, r2, r3, thumb.pad, flat,
-        )));
-        let mut th = b.min_all(&[s1, s2, s3], 0.0);
-        let dlen = THUMB_LENGTHS[2] + TIP_FLESH;
-        let pad = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-            t_ip + thumb.axis * (0.45 * dlen) + thumb.pad * (0.33 * r2),
-            thumb.axis,
-            thumb.pad,
-            Vec3::new(0.45 * dlen, 0.62 * r2, 0.78 * r2),
-        )));
-        th = b.min(th, pad, 3.0);
-        let ip_bump = b.prim(Prim::Ellipsoid(Ellipsoid::oriented(
-            t_ip - thumb.pad * (r2 * flat - 3.2),
-            thumb.axis,
-            thumb.pad,
-            Vec3::new(6.5, 3.4, 0.72 * r2),
-        )));
-        th = b.min(th, ip_bump, 3.0);
+        let (t_ip, t_tip) = (j(JointId::ThumbIp), j(JointId::ThumbTip));
+        let th = b.digit(
+            thumb,
+            [t_cmc, t_mcp, t_ip, t_tip],
+            THUMB_RADII,
+            THUMB_FLATTEN,
+            THUMB_LENGTHS[2],
+            (2, 3.2, 3.4),
+        );
         b.min(hand, th, 12.0);
 
         assert!(b.ops.len() <= MAX_OPS);

@@ -84,10 +84,11 @@ impl Hand {
             joints.mirror_x();
         }
         let mut hand = Hand::from_mesh(mesh, joints, Some(side))?;
+        // The creases are dormant at rest, so the positions from_mesh made
+        // stand as they are.
         for crease in palm::default_creases() {
             hand.palm.add_line(&crease, CREASE_WIDTH, CREASE_DEPTH)?;
         }
-        hand.update();
         Ok(hand)
     }
 

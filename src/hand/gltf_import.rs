@@ -584,49 +584,34 @@ fn component_size(ct: ComponentType) -> usize {
 
 fn decode(ct: ComponentType, bytes: &[u8], at: usize, normalized: bool) -> Option<f64> {
     let take = |n: usize| bytes.get(at..at.checked_add(n)?);
-    Some(match ct {
-        ComponentType::I8 => {
-            let v = f64::from(i8::from_le_bytes(take(1)?.try_into().ok()?));
-            if normalized {
-                (v / 127.0).max(-1.0)
-            } else {
-                v
-            }
+    // The raw integer and, for normalised values, the largest magnitude it
+    // stands for 1.0 at (signed values clamp at -1, as glTF specifies).
+    let (v, max) = match ct {
+        ComponentType::I8 => (
+            f64::from(i8::from_le_bytes(take(1)?.try_into().ok()?)),
+            127.0,
+        ),
+        ComponentType::U8 => (
+            f64::from(u8::from_le_bytes(take(1)?.try_into().ok()?)),
+            255.0,
+        ),
+        ComponentType::I16 => (
+            f64::from(i16::from_le_bytes(take(2)?.try_into().ok()?)),
+            32767.0,
+        ),
+        ComponentType::U16 => (
+            f64::from(u16::from_le_bytes(take(2)?.try_into().ok()?)),
+            65535.0,
+        ),
+        ComponentType::U32 => (
+            f64::from(u32::from_le_bytes(take(4)?.try_into().ok()?)),
+            f64::from(u32::MAX),
+        ),
+        ComponentType::F32 => {
+            return Some(f64::from(f32::from_le_bytes(take(4)?.try_into().ok()?)))
         }
-        ComponentType::U8 => {
-            let v = f64::from(u8::from_le_bytes(take(1)?.try_into().ok()?));
-            if normalized {
-                v / 255.0
-            } else {
-                v
-            }
-        }
-        ComponentType::I16 => {
-            let v = f64::from(i16::from_le_bytes(take(2)?.try_into().ok()?));
-            if normalized {
-                (v / 32767.0).max(-1.0)
-            } else {
-                v
-            }
-        }
-        ComponentType::U16 => {
-            let v = f64::from(u16::from_le_bytes(take(2)?.try_into().ok()?));
-            if normalized {
-                v / 65535.0
-            } else {
-                v
-            }
-        }
-        ComponentType::U32 => {
-            let v = f64::from(u32::from_le_bytes(take(4)?.try_into().ok()?));
-            if normalized {
-                v / f64::from(u32::MAX)
-            } else {
-                v
-            }
-        }
-        ComponentType::F32 => f64::from(f32::from_le_bytes(take(4)?.try_into().ok()?)),
-    })
+    };
+    Some(if normalized { (v / max).max(-1.0) } else { v })
 }
 
 /// The bytes of buffer view `v` and its stride for elements of `elem` bytes.

@@ -448,14 +448,6 @@ impl Palm {
         self.vertices.iter().map(|v| v.vertex as usize)
     }
 
-    /// Each palm vertex's binding: mesh index, `(u, v)`, `d`, and how much
-    /// of the surface's result it takes.
-    pub fn bindings(&self) -> impl Iterator<Item = (usize, Vec2, f32, f32)> + '_ {
-        self.vertices
-            .iter()
-            .map(|v| (v.vertex as usize, v.uv, v.d, v.blend))
-    }
-
     /// The moving points.
     #[must_use]
     pub fn moving(&self) -> &[MovingPoint] {
@@ -617,18 +609,6 @@ impl Palm {
         self.refresh_lines();
     }
 
-    /// Replaces every line (used to restore a saved state).
-    pub fn set_lines(&mut self, lines: Vec<PalmLine>) {
-        self.next_id = lines
-            .iter()
-            .map(|l| l.id + 1)
-            .max()
-            .unwrap_or(1)
-            .max(self.next_id);
-        self.lines = lines;
-        self.refresh_lines();
-    }
-
     /// Recomputes each vertex's full-activation line depth, measuring the
     /// distance to each stroke on the rest surface, in metres.
     fn refresh_lines(&mut self) {
@@ -669,12 +649,6 @@ impl Palm {
         self.surface
             .raycast(origin, dir.normalize())
             .map(|(u, v, _)| Vec2::new(u, v))
-    }
-
-    /// The parameters of the grid's rows and columns.
-    #[must_use]
-    pub fn params(&self) -> (&[f32], &[f32]) {
-        (self.interp.u_params(), self.interp.v_params())
     }
 }
 

@@ -93,21 +93,21 @@ pub fn mesh(j: &RestJoints) -> Mesh {
     }
     for iy in 0..N - 1 {
         for ix in 0..N - 1 {
-            let at = |x: u32, y: u32, side: u32| base + 2 * (y * N + x) + side;
-            let (p00, p10, p01, p11) = (
-                at(ix, iy, 0),
-                at(ix + 1, iy, 0),
-                at(ix, iy + 1, 0),
-                at(ix + 1, iy + 1, 0),
-            );
-            indices.extend_from_slice(&[p00, p10, p11, p00, p11, p01]);
-            let (d00, d10, d01, d11) = (
-                at(ix, iy, 1),
-                at(ix + 1, iy, 1),
-                at(ix, iy + 1, 1),
-                at(ix + 1, iy + 1, 1),
-            );
-            indices.extend_from_slice(&[d00, d11, d10, d00, d01, d11]);
+            // Side 0 faces the palm (+z), side 1 the back: wound oppositely.
+            for side in 0..2 {
+                let at = |x: u32, y: u32| base + 2 * (y * N + x) + side;
+                let (p00, p10, p01, p11) = (
+                    at(ix, iy),
+                    at(ix + 1, iy),
+                    at(ix, iy + 1),
+                    at(ix + 1, iy + 1),
+                );
+                if side == 0 {
+                    indices.extend_from_slice(&[p00, p10, p11, p00, p11, p01]);
+                } else {
+                    indices.extend_from_slice(&[p00, p11, p10, p00, p01, p11]);
+                }
+            }
         }
     }
     Mesh {
