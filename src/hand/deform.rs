@@ -11,9 +11,11 @@
 use glam::Vec3;
 
 use super::binding::{self, Bindings};
+use super::collide::{Collisions, Contact, Object, Settings, Shape};
 use super::default_hand;
 use super::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
 use super::error::HandError;
+use super::fold::Folding;
 use super::gltf_import;
 use super::mesh::{compute_normals, Mesh, WeldMap};
 use super::palm::{self, Palm, PalmLine};
@@ -21,22 +23,40 @@ use super::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
 use super::sweep::Sweep;
 use crate::geom::Frame;
 
+mod fit;
+
 /// Switches of the deformation pipeline.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
     /// Rebuild the palm from the palm-control surface (default on). Off, the
     /// palm follows the sweeps alone and crushes as in the paper's Fig. 2(f).
     pub palm_surface: bool,
+    /// Project skin that crosses a joint's cross-sectional plane back to its
+    /// side (default on; [`super::fold`]).
+    pub fold_at_joints: bool,
+    /// Push skin out of contacts and objects (default on;
+    /// [`super::collide`]). Off, contacts are still reported.
+    pub resolve_collisions: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { palm_surface: true }
+        Options {
+            palm_surface: true,
+            fold_at_joints: true,
+            resolve_collisions: true,
+        }
     }
 }
 
-/// Names accepted by [`Hand::set_option`].
-pub const OPTION_NAMES: [&str; 1] = ["palmSurface"];
+/// Names accepted by [`Hand::set_option`] and [`Hand::option`].
+pub const OPTION_NAMES: [&str; 5] = [
+    "palmSurface",
+    "foldAtJoints",
+    "resolveCollisions",
+    "sphereSpacing",
+    "planeStep",
+];
 
 /// Default width (half-width of the valley) and depth of the default hand's
 /// creases, metres.
@@ -55,7 +75,11 @@ pub struct Hand {
     sweeps: [Sweep; 5],
     bindings: Bindings,
     palm: Palm,
+    folding: Folding,
+    collisions: Collisions,
     options: Options,
+    /// Presets already fitted to this hand, in the order of `PRESET_NAMES`.
+    fitted: [Option<Pose>; PRESET_NAMES.len()],
     // Per-update state and output buffers, allocated once.
     frames: [Frame; BONE_COUNT],
     joints: [Vec3; JOINT_COUNT],
@@ -128,9 +152,20 @@ impl Hand {
             &mut rest_normals,
         );
         let palm = Palm::new(&mesh, &rig, &bindings, &rest_normals)?;
+        let folding = Folding::new(&rig, &sweeps, &bindings);
+        let collisions = Collisions::new(
+            &mesh.positions,
+            &sweeps,
+            &bindings,
+            &palm,
+            Settings::default(),
+        )?;
         let mut hand = Hand {
             palm,
+            folding,
+            collisions,
             options: Options::default(),
+            fitted: [None; PRESET_NAMES.len()],
             angles: rig.rest_pose,
             weld,
             limits,
@@ -286,7 +321,10 @@ impl Hand {
         &PRESET_NAMES
     }
 
-    /// The angles of a preset on this hand (clamped to its limits).
+    /// The angles of a preset on this hand (clamped to its limits). Presets
+    /// about contact are fitted to the hand's proportions (see [`fit`]): a
+    /// fist's fingers curl until they press on the palm and its thumb onto
+    /// the fingers; a pinch's thumb and index close until their tips meet.
     pub fn preset(&self, name: &str) -> Result<Pose, HandError> {
         if name == "rest" {
             return Ok(self.rig.rest_pose);
@@ -304,12 +342,22 @@ impl Hand {
         for (i, a) in pose.iter_mut().enumerate() {
             *a = a.clamp(self.limits[i].0, self.limits[i].1);
         }
-        Ok(pose)
+        Ok(self.fit_preset(name, pose))
     }
 
-    /// Sets every angle to a preset's.
+    /// Sets every angle to a preset's. The first call for a preset fits it
+    /// to this hand (see [`Hand::preset`]); later calls reuse the result.
     pub fn set_preset(&mut self, name: &str) -> Result<(), HandError> {
-        self.angles = self.preset(name)?;
+        let k = PRESET_NAMES.iter().position(|p| *p == name);
+        if let Some(pose) = k.and_then(|k| self.fitted[k]) {
+            self.angles = pose;
+            return Ok(());
+        }
+        let pose = self.preset(name)?;
+        if let Some(k) = k {
+            self.fitted[k] = Some(pose);
+        }
+        self.angles = pose;
         Ok(())
     }
 
@@ -320,22 +368,98 @@ impl Hand {
     }
 
     /// Sets an option by name (see [`OPTION_NAMES`]); booleans are given as
-    /// 0 (off) or any other number (on). Takes effect at the next update.
+    /// 0 (off) or any other number (on); `sphereSpacing` is metres between
+    /// collision spheres along a digit and `planeStep` the step of the palm
+    /// planes in `(u, v)` (changing either rebuilds the collision
+    /// primitives, keeping the objects). Takes effect at the next update.
     pub fn set_option(&mut self, name: &str, value: f32) -> Result<(), HandError> {
         if !value.is_finite() {
             return Err(HandError::NotFinite(format!("option {name} = {value}")));
         }
         match name {
             "palmSurface" => self.options.palm_surface = value != 0.0,
-            _ => {
-                return Err(HandError::UnknownName {
-                    kind: "option",
-                    name: name.to_string(),
-                    hint: format!("options are {}", OPTION_NAMES.join(", ")),
-                })
+            "foldAtJoints" => self.options.fold_at_joints = value != 0.0,
+            "resolveCollisions" => self.options.resolve_collisions = value != 0.0,
+            "sphereSpacing" | "planeStep" => {
+                let mut settings = self.collisions.settings();
+                if name == "sphereSpacing" {
+                    settings.sphere_spacing = value;
+                } else {
+                    settings.plane_step = value;
+                }
+                let rest_sweeps = Digit::ALL.map(|d| Sweep::new(&self.rig, d));
+                let mut fresh = Collisions::new(
+                    &self.rest.positions,
+                    &rest_sweeps,
+                    &self.bindings,
+                    &self.palm,
+                    settings,
+                )?;
+                fresh.take_objects(&mut self.collisions);
+                self.collisions = fresh;
+                self.fitted = [None; PRESET_NAMES.len()];
             }
+            _ => return Err(unknown_option(name)),
         }
         Ok(())
+    }
+
+    /// The value of an option (booleans as 0 or 1).
+    pub fn option(&self, name: &str) -> Result<f32, HandError> {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        Ok(match name {
+            "palmSurface" => flag(self.options.palm_surface),
+            "foldAtJoints" => flag(self.options.fold_at_joints),
+            "resolveCollisions" => flag(self.options.resolve_collisions),
+            "sphereSpacing" => self.collisions.settings().sphere_spacing,
+            "planeStep" => self.collisions.settings().plane_step,
+            _ => return Err(unknown_option(name)),
+        })
+    }
+
+    /// The fold planes.
+    #[must_use]
+    pub fn folding(&self) -> &Folding {
+        &self.folding
+    }
+
+    /// The collision primitives, objects and the last update's contacts.
+    #[must_use]
+    pub fn collisions(&self) -> &Collisions {
+        &self.collisions
+    }
+
+    /// The contacts found by the last update.
+    #[must_use]
+    pub fn contacts(&self) -> &[Contact] {
+        self.collisions.contacts()
+    }
+
+    /// Adds an object (a ball, a table, a capsule) the hand touches; returns
+    /// its id. Takes effect at the next update.
+    pub fn add_object(&mut self, shape: Shape) -> Result<u32, HandError> {
+        self.collisions.add_object(shape)
+    }
+
+    /// Moves an object (see [`Collisions::move_object`]).
+    pub fn move_object(&mut self, id: u32, to: Vec3) -> Result<(), HandError> {
+        self.collisions.move_object(id, to)
+    }
+
+    /// Replaces an object's shape.
+    pub fn set_object(&mut self, id: u32, shape: Shape) -> Result<(), HandError> {
+        self.collisions.set_object(id, shape)
+    }
+
+    /// Removes an object.
+    pub fn remove_object(&mut self, id: u32) -> Result<(), HandError> {
+        self.collisions.remove_object(id)
+    }
+
+    /// The objects.
+    #[must_use]
+    pub fn objects(&self) -> &[Object] {
+        self.collisions.objects()
     }
 
     /// The palm-control surface.
@@ -399,6 +523,19 @@ impl Hand {
                 &self.rig.hand,
                 &mut self.deformed,
             );
+        } else {
+            // The palm planes still follow the (sweeps') palm.
+            self.palm.track(&self.deformed);
+        }
+        if self.options.fold_at_joints {
+            self.folding
+                .apply(&self.rig, &self.frames, &self.sweeps, &mut self.deformed);
+        }
+        let respond = self.options.resolve_collisions;
+        self.collisions
+            .detect(&self.angles, &self.sweeps, &self.palm, respond);
+        if respond {
+            self.collisions.respond(&mut self.deformed);
         }
         for (o, p) in self.positions.chunks_exact_mut(3).zip(&self.deformed) {
             o.copy_from_slice(&p.to_array());
@@ -413,6 +550,14 @@ impl Hand {
         for (o, p) in self.joint_positions.chunks_exact_mut(3).zip(&self.joints) {
             o.copy_from_slice(&p.to_array());
         }
+    }
+}
+
+fn unknown_option(name: &str) -> HandError {
+    HandError::UnknownName {
+        kind: "option",
+        name: name.to_string(),
+        hint: format!("options are {}", OPTION_NAMES.join(", ")),
     }
 }
 

@@ -9,15 +9,21 @@
 //!   (§Binding the Mesh Vertices, §Blending Sweeps).
 //! - [`palm`]: the palm-control surface and palm lines (§Palm Deformation,
 //!   §Palm Lines).
+//! - [`fold`]: removing self-intersections at bending joints (§Folding at
+//!   Joints).
+//! - [`collide`]: collision primitives, contacts, objects and the response
+//!   (§Collision among Fingers, Thumb and Palm).
 //! - [`deform`]: the [`Hand`] that ties it together and deforms every update.
 //! - [`default_hand`]: the project's own procedurally generated hand.
 //! - [`gltf_import`]: rigged glTF 2.0 hands.
 
 pub mod binding;
+pub mod collide;
 pub mod default_hand;
 pub mod deform;
 pub mod dof;
 pub mod error;
+pub mod fold;
 pub mod gltf_import;
 pub mod mesh;
 pub mod palm;

@@ -472,6 +472,36 @@ impl Palm {
         &self.surface
     }
 
+    /// The point and outward (palmar) unit normal of the current surface at
+    /// a precomputed basis.
+    #[must_use]
+    pub fn point_normal(&self, basis: &SurfaceBasis) -> (Vec3, Vec3) {
+        let (s, su, sv) = self.surface.eval_basis(basis);
+        (s, su.cross(sv).normalize_or_zero() * self.sign)
+    }
+
+    /// The point and outward unit normal of the rest surface at a basis.
+    #[must_use]
+    pub fn rest_point_normal(&self, basis: &SurfaceBasis) -> (Vec3, Vec3) {
+        let (s, su, sv) = self.rest_surface.eval_basis(basis);
+        (s, su.cross(sv).normalize_or_zero() * self.sign)
+    }
+
+    /// The palm vertices with their `(u, v)` on the surface.
+    pub fn vertex_uvs(&self) -> impl Iterator<Item = (usize, Vec2)> + '_ {
+        self.vertices.iter().map(|v| (v.vertex as usize, v.uv))
+    }
+
+    /// Re-interpolates the surface through its 54 skin points where they are
+    /// now, without moving any point on its own path: the surface of a palm
+    /// deformed by the sweeps alone. Allocates nothing.
+    pub fn track(&mut self, positions: &[Vec3]) {
+        for (i, node) in self.nodes.iter().enumerate() {
+            self.grid[i] = node.at(positions);
+        }
+        self.surface.update(&self.interp, &self.grid);
+    }
+
     /// The lines.
     #[must_use]
     pub fn lines(&self) -> &[PalmLine] {

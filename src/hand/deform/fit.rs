@@ -1,0 +1,258 @@
+//! Fitting presets to a hand. A preset's angles are written for a typical
+//! hand; on a hand with other proportions a fist's fingertips may stop short
+//! of the palm or sink into it, and a pinch may miss. Presets that are about
+//! contact are therefore finished per hand: each curled finger is curled
+//! (its flexions scaled together) just until it presses [`PRESS`] into the
+//! palm, the thumb of a fist until it presses onto the fingers, and for a
+//! pinch the thumb and index together until their tips press on each other.
+//! Each is a bisection on the scale, using the hand's own collision
+//! primitives.
+
+use super::Hand;
+use crate::hand::collide::Part;
+use crate::hand::dof::{self, Axis, Joint, Pose};
+use crate::hand::skeleton::Digit;
+
+/// How far (metres) the primitives of a fitted contact overlap.
+pub const PRESS: f32 = 0.001;
+
+const STEPS: usize = 12;
+
+/// One curl: the DOFs scaled together and the range of the scale.
+struct Curl {
+    dofs: Vec<usize>,
+    digit: Digit,
+    lo: f32,
+    hi: f32,
+}
+
+fn flex_dofs(d: Digit) -> Vec<usize> {
+    let joints: &[Joint] = if d == Digit::Thumb {
+        &[Joint::Mcp, Joint::Ip]
+    } else {
+        &[Joint::Mcp, Joint::Pip, Joint::Dip]
+    };
+    joints
+        .iter()
+        .filter_map(|&j| dof::find(d, j, Axis::Flex))
+        .collect()
+}
+
+/// The thumb's CMC (all three axes), MCP and IP flexion.
+fn thumb_dofs() -> Vec<usize> {
+    let mut dofs: Vec<usize> = [Joint::Cmc, Joint::Mcp, Joint::Ip]
+        .iter()
+        .filter_map(|&j| dof::find(Digit::Thumb, j, Axis::Flex))
+        .collect();
+    dofs.extend(dof::find(Digit::Thumb, Joint::Cmc, Axis::Abd));
+    dofs.extend(dof::find(Digit::Thumb, Joint::Cmc, Axis::Twist));
+    dofs
+}
+
+impl Hand {
+    /// The deepest contact of `digit` with the palm in the last update.
+    fn palm_depth(&self, digit: Digit) -> f32 {
+        self.collisions
+            .contacts()
+            .iter()
+            .filter(|c| c.a == Part::Palm && c.b == Part::Digit(digit))
+            .map(|c| c.depth)
+            .fold(0.0, f32::max)
+    }
+
+    fn scaled(&self, base: &Pose, curls: &[Curl], s: &[f32]) -> Pose {
+        let mut pose = *base;
+        for (c, &k) in curls.iter().zip(s) {
+            for &i in &c.dofs {
+                let (lo, hi) = self.limits[i];
+                pose[i] = (base[i] * k).clamp(lo, hi);
+            }
+        }
+        pose
+    }
+
+    /// Bisects every curl's scale at once (the fingers do not disturb each
+    /// other's contact with the palm) for the smallest scale that presses
+    /// into the palm.
+    fn bisect(&mut self, base: &Pose, curls: &[Curl]) -> Pose {
+        let mut lo: Vec<f32> = curls.iter().map(|c| c.lo).collect();
+        let mut hi: Vec<f32> = curls.iter().map(|c| c.hi).collect();
+        // Curls that never reach their target keep the preset's own angles.
+        let pose = self.scaled(base, curls, &hi);
+        self.angles = pose;
+        self.update();
+        let reaches: Vec<bool> = curls
+            .iter()
+            .map(|c| self.palm_depth(c.digit) >= PRESS)
+            .collect();
+        for _ in 0..STEPS {
+            let mid: Vec<f32> = lo.iter().zip(&hi).map(|(a, b)| 0.5 * (a + b)).collect();
+            self.angles = self.scaled(base, curls, &mid);
+            self.update();
+            for (k, c) in curls.iter().enumerate() {
+                if self.palm_depth(c.digit) >= PRESS {
+                    hi[k] = mid[k];
+                } else {
+                    lo[k] = mid[k];
+                }
+            }
+        }
+        let s: Vec<f32> = reaches
+            .iter()
+            .zip(&hi)
+            .map(|(&r, &h)| if r { h } else { 1.0 })
+            .collect();
+        self.scaled(base, curls, &s)
+    }
+
+    /// Coordinate descent on `dofs` from `base`, minimising `gap(hand)²`
+    /// (metres, evaluated on the posed sweeps) plus a pull toward `base`:
+    /// a millimetre of gap weighs as much as 10° of drift.
+    fn descend(&mut self, base: &Pose, dofs: &[usize], gap: &dyn Fn(&Hand) -> f32) -> Pose {
+        let cost = |h: &mut Hand, pose: &Pose| {
+            h.rig.pose(pose, &mut h.frames, &mut h.joints);
+            for s in &mut h.sweeps {
+                s.update(&h.rig, &h.frames, &h.joints, &mut h.keys);
+            }
+            let drift: f32 = dofs
+                .iter()
+                .map(|&i| (pose[i] - base[i]).to_degrees().powi(2))
+                .sum();
+            (gap(h) * 1000.0).powi(2) + 0.01 * drift
+        };
+        let mut pose = *base;
+        let mut best = cost(self, &pose);
+        let mut step = 8f32.to_radians();
+        while step > 0.2f32.to_radians() {
+            let mut improved = false;
+            for &i in dofs {
+                for dir in [1.0, -1.0] {
+                    let mut trial = pose;
+                    let (lo, hi) = self.limits[i];
+                    trial[i] = (pose[i] + dir * step).clamp(lo, hi);
+                    let c = cost(self, &trial);
+                    if c < best {
+                        best = c;
+                        pose = trial;
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        pose
+    }
+
+    /// Brings the thumb and index tips together so that their spheres
+    /// overlap by [`PRESS`], moving the thumb's CMC, MCP and IP and the
+    /// index's flexions as little as it can.
+    fn close_pinch(&mut self, base: &Pose) -> Pose {
+        let thumb = self.collisions.digit_spheres(Digit::Thumb);
+        let index = self.collisions.digit_spheres(Digit::Index);
+        if thumb.is_empty() || index.is_empty() {
+            return *base;
+        }
+        let (ti, ii) = (thumb.end - 1, index.end - 1);
+        let spheres = self.collisions.spheres();
+        let target = spheres[ti].radius + spheres[ii].radius - PRESS;
+        let mut dofs = thumb_dofs();
+        dofs.extend(flex_dofs(Digit::Index));
+        self.descend(base, &dofs, &|h: &Hand| {
+            (h.collisions.centre_on(ti, &h.sweeps) - h.collisions.centre_on(ii, &h.sweeps)).length()
+                - target
+        })
+    }
+
+    /// Lays the thumb onto the curled fingers: it closes from an open
+    /// thumb (out in front of the palm) along a straight path in its DOFs
+    /// toward the preset's thumb, and stops where it first presses
+    /// [`PRESS`] onto the fingers or the palm.
+    fn lay_thumb(&mut self, base: &Pose) -> Pose {
+        let open: [(Joint, Axis, f32); 5] = [
+            (Joint::Cmc, Axis::Flex, -20.0),
+            (Joint::Cmc, Axis::Abd, 45.0),
+            (Joint::Cmc, Axis::Twist, 20.0),
+            (Joint::Mcp, Axis::Flex, 5.0),
+            (Joint::Ip, Axis::Flex, 5.0),
+        ];
+        let mut from = *base;
+        for (j, a, deg) in open {
+            if let Some(i) = dof::find(Digit::Thumb, j, a) {
+                let (lo, hi) = self.limits[i];
+                from[i] = deg.to_radians().clamp(lo, hi);
+            }
+        }
+        let at = |s: f32| -> Pose {
+            let mut p = *base;
+            for i in thumb_dofs() {
+                p[i] = from[i] + (base[i] - from[i]) * s;
+            }
+            p
+        };
+        let fingers = Digit::FINGERS;
+        let mut depth = |h: &mut Hand, pose: &Pose| {
+            h.rig.pose(pose, &mut h.frames, &mut h.joints);
+            for s in &mut h.sweeps {
+                s.update(&h.rig, &h.frames, &h.joints, &mut h.keys);
+            }
+            h.collisions
+                .depth_between(Digit::Thumb, &fingers, &h.sweeps)
+                .max(h.collisions.depth_in_rest_palm(Digit::Thumb, &h.sweeps))
+        };
+        if depth(self, &at(1.0)) < PRESS {
+            return *base;
+        }
+        let (mut lo, mut hi) = (0.0f32, 1.0f32);
+        if depth(self, &at(0.0)) >= PRESS {
+            return at(0.0);
+        }
+        for _ in 0..STEPS {
+            let mid = 0.5 * (lo + hi);
+            if depth(self, &at(mid)) >= PRESS {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        at(hi)
+    }
+
+    /// Finishes a preset's angles for this hand (see the module docs).
+    pub(super) fn fit_preset(&self, name: &str, table: Pose) -> Pose {
+        let curled = |d: Digit| {
+            dof::find(d, Joint::Pip, Axis::Flex).is_some_and(|i| table[i] > 70f32.to_radians())
+        };
+        let fingers: Vec<Digit> = Digit::FINGERS.into_iter().filter(|&d| curled(d)).collect();
+        let pinch = matches!(name, "pinch" | "ok");
+        let thumb_over = matches!(name, "fist" | "victory" | "point");
+        if fingers.is_empty() && !pinch {
+            return table;
+        }
+        let mut w = self.clone();
+        w.options.fold_at_joints = false;
+        w.options.resolve_collisions = false;
+        w.collisions.clear_objects();
+        let mut pose = table;
+        if !fingers.is_empty() {
+            let curls: Vec<Curl> = fingers
+                .iter()
+                .map(|&d| Curl {
+                    dofs: flex_dofs(d),
+                    digit: d,
+                    lo: 0.5,
+                    hi: 1.25,
+                })
+                .collect();
+            pose = w.bisect(&pose, &curls);
+        }
+        if thumb_over {
+            pose = w.lay_thumb(&pose);
+        }
+        if pinch {
+            pose = w.close_pinch(&pose);
+        }
+        pose
+    }
+}
