@@ -7,7 +7,6 @@ mod intersect;
 
 use std::collections::BTreeMap;
 
-use glam::Vec3;
 use sweephand::hand::collide::Shape;
 use sweephand::hand::{Hand, Side};
 
@@ -42,6 +41,20 @@ fn part(h: &Hand, v: u32) -> String {
     }
 }
 
+/// A ball of 35 mm radius resting on the palm, grasped.
+fn hold_ball(h: &mut Hand) -> u32 {
+    h.set_preset("flat").unwrap();
+    h.update();
+    let basis = h.palm().surface().basis_at(0.55, 0.5);
+    let (p, n) = h.palm().point_normal(&basis);
+    let radius = 0.035;
+    let id = h
+        .add_object(Shape::Sphere { center: p + n * (radius + 0.004), radius })
+        .unwrap();
+    h.grasp(id).unwrap();
+    id
+}
+
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "default".into());
     let mut h = load(&which);
@@ -49,8 +62,7 @@ fn main() {
     for pose in ["fist", "pinch", "ok", "victory", "ball"] {
         let mut ball = None;
         if pose == "ball" {
-            h.set_preset("relaxed").unwrap();
-            ball = Some(h.add_object(sweephand::hand::collide::Shape::Sphere { center: Vec3::ZERO, radius: 0.01 }).unwrap());
+            ball = Some(hold_ball(&mut h));
         } else {
             h.set_preset(pose).unwrap();
         }
@@ -72,7 +84,6 @@ fn main() {
         if let Some(id) = ball {
             h.remove_object(id).unwrap();
         }
-        let _ = Shape::Plane { point: Vec3::ZERO, normal: Vec3::Y };
         println!("{which} {pose}:\n  {}", line.join("\n  "));
     }
 }

@@ -108,6 +108,9 @@ fn finger_vertices(h: &Hand) -> Vec<Option<Digit>> {
 fn moving_one_finger_moves_no_vertex_of_another() {
     for (name, mut h) in hands() {
         let owner = finger_vertices(&h);
+        // The sweeps' independence: a finger that touches another pushes it
+        // (tests/collide.rs), so the response is off here.
+        h.set_option("resolveCollisions", 0.0).unwrap();
         for moved in Digit::ALL {
             h.set_preset("flat").unwrap();
             h.update();

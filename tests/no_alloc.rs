@@ -40,7 +40,14 @@ fn update_allocates_nothing() {
         Hand::default_hand(Side::Left, 3000).unwrap(),
         Hand::from_glb(WEBXR).unwrap(),
     ] {
-        let poses: Vec<_> = ["fist", "victory", "ok", "flat"]
+        // Contacts, the response and an object are all exercised.
+        let (_, hi) = hand.rest_mesh().bounds();
+        hand.add_object(sweephand::hand::collide::Shape::Sphere {
+            center: hi,
+            radius: 0.03,
+        })
+        .unwrap();
+        let poses: Vec<_> = ["fist", "victory", "ok", "pinch", "flat"]
             .iter()
             .map(|p| hand.preset(p).unwrap())
             .collect();

@@ -189,6 +189,10 @@ fn a_palm_line_is_dormant_flat_and_follows_palm_line_depth() {
                     h.palm().joint_activation(h.angles()),
                 )
             };
+        // The palm stage alone: folding and the collision response come
+        // after it and would move this vertex too.
+        h.set_option("foldAtJoints", 0.0).unwrap();
+        h.set_option("resolveCollisions", 0.0).unwrap();
         let (flat, _) = offset(&mut h, Some("flat"), None);
         assert!(flat < 1e-6, "{name}: line depth {flat} at flat");
         let (fist, act) = offset(&mut h, Some("fist"), None);

@@ -11,7 +11,11 @@ use js_sys::{Array, Float32Array, Reflect, Uint32Array, WebAssembly};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
+use crate::hand::collide::Shape;
 use crate::hand::{default_hand, Hand, HandError, Side};
+
+/// Numbers per contact in `Hand.contacts()`.
+const CONTACT_STRIDE: usize = 9;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_OPTIONS: &str = r#"
@@ -56,6 +60,23 @@ export interface PalmSurfaceDebug {
 }
 "#;
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS_COLLISION: &str = r#"
+/** Collision primitives, for drawing overlays ({@link Hand.collisionDebug}). */
+export interface CollisionDebug {
+  /** Spheres along the digits: x, y, z, radius each. */
+  spheres: Float32Array;
+  /** The part code (0 thumb … 4 little) of each sphere. */
+  sphereParts: Uint8Array;
+  /** 1 for the extra spheres at IP, PIP and DIP joints. */
+  jointSpheres: Uint8Array;
+  /** Tangent planes on the palm surface: point x, y, z, unit normal x, y, z, disc radius each. */
+  planes: Float32Array;
+  /** The joints' cross-sectional (fold) planes: point x, y, z, unit normal x, y, z each. */
+  foldPlanes: Float32Array;
+}
+"#;
+
 #[wasm_bindgen]
 extern "C" {
     /// Options object for `Hand.default`.
@@ -67,6 +88,9 @@ extern "C" {
     /// The array `Hand.palmLines` returns.
     #[wasm_bindgen(typescript_type = "PalmLineInfo[]")]
     pub type PalmLineArray;
+    /// What `Hand.collisionDebug` returns.
+    #[wasm_bindgen(typescript_type = "CollisionDebug")]
+    pub type CollisionDebugInfo;
     /// What `Hand.palmSurfaceDebug` returns.
     #[wasm_bindgen(typescript_type = "PalmSurfaceDebug")]
     pub type PalmSurfaceDebugInfo;
@@ -286,10 +310,19 @@ impl JsHand {
         self.inner.update();
     }
 
-    /// Sets a pipeline option: `palmSurface` (boolean, default true: the
-    /// palm-control surface; false shows the sweeps alone, whose palm
-    /// crushes). Takes effect at the next `update()`. Throws for an unknown
-    /// name.
+    /// Sets a pipeline option. Takes effect at the next `update()`. Throws,
+    /// changing nothing, for an unknown name or a value out of range.
+    /// - `palmSurface` (boolean, default true): the palm-control surface;
+    ///   false shows the sweeps alone, whose palm crushes.
+    /// - `foldAtJoints` (boolean, default true): skin crossing a joint's
+    ///   cross-sectional plane is projected back to its side.
+    /// - `resolveCollisions` (boolean, default true): skin that penetrates
+    ///   another part or an object is pushed out; off, contacts are still
+    ///   reported.
+    /// - `sphereSpacing` (metres, default 0.004, 0.0005 to 0.05): distance
+    ///   between collision spheres along a digit.
+    /// - `planeStep` (default 0.1, 0.02 to 0.5): step of the palm's tangent
+    ///   planes in (u, v).
     #[wasm_bindgen(js_name = setOption)]
     pub fn set_option(&mut self, name: &str, value: JsValue) -> Result<(), JsError> {
         let v = if let Some(b) = value.as_bool() {
@@ -304,6 +337,121 @@ impl JsHand {
             })? as f32
         };
         self.inner.set_option(name, v).map_err(js_err)
+    }
+
+    /// The value of an option (see `setOption`); booleans read as 0 or 1.
+    #[wasm_bindgen(js_name = getOption)]
+    pub fn get_option(&self, name: &str) -> Result<f32, JsError> {
+        self.inner.option(name).map_err(js_err)
+    }
+
+    /// The contacts found by the last `update()`, 9 numbers each:
+    /// position x, y, z (the middle of the overlap, metres); unit normal
+    /// x, y, z pointing out of part `a` toward part `b`; depth (metres,
+    /// > 0); part `a`; part `b`. Part codes: 0 thumb, 1 index, 2 middle,
+    /// 3 ring, 4 little, 5 palm, 6 + id an object (see `partName`). A copy:
+    /// it stays valid.
+    pub fn contacts(&self) -> Float32Array {
+        let c = self.inner.contacts();
+        let mut out = Vec::with_capacity(c.len() * CONTACT_STRIDE);
+        for k in c {
+            out.extend_from_slice(&k.position.to_array());
+            out.extend_from_slice(&k.normal.to_array());
+            out.push(k.depth);
+            out.push(k.a.code() as f32);
+            out.push(k.b.code() as f32);
+        }
+        Float32Array::from(&out[..])
+    }
+
+    /// The name of a part code from `contacts()`: `thumb` … `little`,
+    /// `palm`, or `object:<id>`.
+    #[wasm_bindgen(js_name = partName)]
+    pub fn part_name(code: u32) -> String {
+        crate::hand::collide::Part::from_code(code).name()
+    }
+
+    /// Adds a ball (centre: 3 numbers, radius in metres, (0, 100]) the hand
+    /// can touch and hold; returns its id. Throws for NaN or a bad radius.
+    #[wasm_bindgen(js_name = addSphere)]
+    pub fn add_sphere(&mut self, center: &[f32], radius: f32) -> Result<u32, JsError> {
+        let center = vec3(center, "center")?;
+        self.inner
+            .add_object(Shape::Sphere { center, radius })
+            .map_err(js_err)
+    }
+
+    /// Adds a plane (a table: solid on the side opposite its normal), given
+    /// a point on it and its normal (3 numbers each); returns its id.
+    #[wasm_bindgen(js_name = addPlane)]
+    pub fn add_plane(&mut self, point: &[f32], normal: &[f32]) -> Result<u32, JsError> {
+        let (point, normal) = (vec3(point, "point")?, vec3(normal, "normal")?);
+        self.inner
+            .add_object(Shape::Plane { point, normal })
+            .map_err(js_err)
+    }
+
+    /// Adds a capsule (a handle, a stick): the segment from `a` to `b`
+    /// swept by a sphere of `radius`; returns its id.
+    #[wasm_bindgen(js_name = addCapsule)]
+    pub fn add_capsule(&mut self, a: &[f32], b: &[f32], radius: f32) -> Result<u32, JsError> {
+        let (a, b) = (vec3(a, "a")?, vec3(b, "b")?);
+        self.inner
+            .add_object(Shape::Capsule { a, b, radius })
+            .map_err(js_err)
+    }
+
+    /// Moves an object: a sphere's centre, a plane's point or a capsule's
+    /// midpoint goes to `position` (3 numbers). Throws for an unknown id.
+    #[wasm_bindgen(js_name = moveObject)]
+    pub fn move_object(&mut self, id: u32, position: &[f32]) -> Result<(), JsError> {
+        let to = vec3(position, "position")?;
+        self.inner.move_object(id, to).map_err(js_err)
+    }
+
+    /// Removes an object. Throws for an unknown id.
+    #[wasm_bindgen(js_name = removeObject)]
+    pub fn remove_object(&mut self, id: u32) -> Result<(), JsError> {
+        self.inner.remove_object(id).map_err(js_err)
+    }
+
+    /// Closes every digit onto an object until it presses on it, as a hand
+    /// grasps a ball; the other angles are kept. Call `update()` after.
+    pub fn grasp(&mut self, id: u32) -> Result<(), JsError> {
+        self.inner.grasp(id).map_err(js_err)
+    }
+
+    /// The collision primitives and fold planes as of the last `update()`,
+    /// for overlays.
+    #[wasm_bindgen(js_name = collisionDebug)]
+    pub fn collision_debug(&self) -> CollisionDebugInfo {
+        let c = self.inner.collisions();
+        let o = js_sys::Object::new();
+        let mut spheres = Vec::new();
+        for (sp, p) in c.spheres().iter().zip(c.centres()) {
+            spheres.extend_from_slice(&p.to_array());
+            spheres.push(sp.radius);
+        }
+        set(&o, "spheres", &Float32Array::from(&spheres[..]).into());
+        let parts: Vec<u8> = c.spheres().iter().map(|s| s.digit.index() as u8).collect();
+        set(&o, "sphereParts", &js_sys::Uint8Array::from(&parts[..]).into());
+        let joints: Vec<u8> = c.spheres().iter().map(|s| u8::from(s.joint)).collect();
+        set(&o, "jointSpheres", &js_sys::Uint8Array::from(&joints[..]).into());
+        let mut planes = Vec::new();
+        for (p, n, r) in c.planes() {
+            planes.extend_from_slice(&p.to_array());
+            planes.extend_from_slice(&n.to_array());
+            planes.push(r);
+        }
+        set(&o, "planes", &Float32Array::from(&planes[..]).into());
+        let mut folds = Vec::new();
+        for j in self.inner.folding().joints() {
+            let (p, n) = crate::hand::fold::Folding::plane(j, self.inner.sweeps());
+            folds.extend_from_slice(&p.to_array());
+            folds.extend_from_slice(&n.to_array());
+        }
+        set(&o, "foldPlanes", &Float32Array::from(&folds[..]).into());
+        o.unchecked_into()
     }
 
     /// Adds a palm line: a stroke of `u, v` pairs on the palm surface

@@ -50,6 +50,10 @@ pub const PALM_REACH_FLEX: f32 = 30.0 * std::f32::consts::PI / 180.0;
 /// much more than the other (radians).
 pub const CROSS_FLEX: f32 = 40.0 * std::f32::consts::PI / 180.0;
 
+/// The angle over which a pair culled by the joint angles eases back in
+/// (radians).
+const EASE: f32 = 10.0 * std::f32::consts::PI / 180.0;
+
 /// A contact starts to push this far (metres) before its primitives touch.
 pub const MARGIN: f32 = 0.001;
 
@@ -322,10 +326,12 @@ struct Accum {
 }
 
 impl Accum {
-    fn add(&mut self, point: Vec3, normal: Vec3, reach: f32) {
-        // `reach`: how far into the margin the overlap is (0 … ∞).
-        let s = smoothstep(reach / MARGIN);
-        let w = reach * reach;
+    fn add(&mut self, point: Vec3, normal: Vec3, reach: f32, fade: f32) {
+        // `reach`: how far into the margin the overlap is (0 … ∞); `fade`
+        // (0 … 1) eases in overlaps at the edges of what is tested, so that
+        // none switches on at full strength.
+        let s = smoothstep(reach / MARGIN) * fade;
+        let w = reach * reach * fade;
         self.weight += w;
         self.point += point * w;
         self.normal += normal * w;
@@ -598,7 +604,8 @@ impl Collisions {
                 let (c, r) = (centres[i], spheres[i].radius);
                 let (s, n) = (plane_points[k], plane_normals[k]);
                 let h = (c - s).dot(n);
-                if h >= -r && (c - s - n * h).length() <= planes[k].half {
+                // Over the whole region `detect` eases in (see there).
+                if h >= -2.0 * r && (c - s - n * h).length() <= 2.0 * planes[k].half {
                     allow_sp[i * np + k] = (r + MARGIN - h).max(0.0);
                 }
             }
@@ -856,8 +863,14 @@ impl Collisions {
         // Digit against digit.
         for a in 0..5 {
             for b in a + 1..5 {
-                let fingers = a > 0;
-                if fingers && b - a > 1 && (flex[a] - flex[b]).abs() < CROSS_FLEX {
+                // Culled by the joint angles, eased in over EASE past the
+                // threshold.
+                let cull = if a > 0 && b - a > 1 {
+                    smoothstep(((flex[a] - flex[b]).abs() - CROSS_FLEX) / EASE)
+                } else {
+                    1.0
+                };
+                if cull <= 0.0 {
                     continue;
                 }
                 let ((ca, ra), (cb, rb)) = (bounds[a], bounds[b]);
@@ -889,8 +902,8 @@ impl Collisions {
                             });
                         }
                         if respond {
-                            self.accum[i][b].add(point, n, reach);
-                            self.accum[j][a].add(point, -n, reach);
+                            self.accum[i][b].add(point, n, reach, cull);
+                            self.accum[j][a].add(point, -n, reach, cull);
                         }
                     }
                 }
@@ -899,7 +912,12 @@ impl Collisions {
         // Digits against the palm planes.
         let base = self.spheres.len();
         for a in 0..5 {
-            if a > 0 && flex[a] < PALM_REACH_FLEX {
+            let cull = if a > 0 {
+                smoothstep((flex[a] - PALM_REACH_FLEX) / EASE)
+            } else {
+                1.0
+            };
+            if cull <= 0.0 {
                 continue;
             }
             let pa = Part::Digit(Digit::ALL[a]);
@@ -910,15 +928,22 @@ impl Collisions {
                     let h = (c - s).dot(n);
                     let allow = self.allow_sp[i * self.planes.len() + k];
                     let reach = r + MARGIN - allow - h;
-                    if reach <= 0.0 || h < -r {
+                    if reach <= 0.0 || h < -2.0 * r {
                         continue;
                     }
-                    if (c - s - n * h).length() > self.planes[k].half {
+                    let half = self.planes[k].half;
+                    let lateral = (c - s - n * h).length();
+                    if lateral > 2.0 * half {
                         continue;
                     }
+                    // A disc of radius `half`, its edge eased over as much
+                    // again; a centre far behind the plane is eased out.
+                    let fade = cull
+                        * (1.0 - smoothstep((lateral - half) / half))
+                        * smoothstep((h + 2.0 * r) / r);
                     let depth = r - allow - h;
                     let point = c - n * (0.5 * (h + r));
-                    if depth > 0.0 {
+                    if depth > 0.0 && lateral <= half && h >= -r {
                         self.push_contact(Contact {
                             position: point,
                             normal: n,
@@ -928,8 +953,8 @@ impl Collisions {
                         });
                     }
                     if respond {
-                        self.accum[base + k][a].add(point, n, reach);
-                        self.accum[i][PALM_CODE as usize].add(point, -n, reach);
+                        self.accum[base + k][a].add(point, n, reach, fade);
+                        self.accum[i][PALM_CODE as usize].add(point, -n, reach, fade);
                     }
                 }
             }

@@ -456,6 +456,13 @@ impl Hand {
         self.collisions.remove_object(id)
     }
 
+    /// Grasps an object: closes every digit until it presses on it (see
+    /// [`fit`]) and sets those angles. Takes effect at the next update.
+    pub fn grasp(&mut self, id: u32) -> Result<(), HandError> {
+        self.angles = self.grasp_pose(id)?;
+        Ok(())
+    }
+
     /// The objects.
     #[must_use]
     pub fn objects(&self) -> &[Object] {

@@ -32,7 +32,7 @@ use crate::geom::Frame;
 pub const GAP: f32 = 0.00015;
 
 /// Width of the soft zone before the plane, metres.
-pub const SOFT: f32 = 0.001;
+pub const SOFT: f32 = 0.002;
 
 /// How much of each adjacent bone's length (along the sweep) a joint's band
 /// reaches.

@@ -192,7 +192,7 @@ impl Hand {
             p
         };
         let fingers = Digit::FINGERS;
-        let mut depth = |h: &mut Hand, pose: &Pose| {
+        let depth = |h: &mut Hand, pose: &Pose| {
             h.rig.pose(pose, &mut h.frames, &mut h.joints);
             for s in &mut h.sweeps {
                 s.update(&h.rig, &h.frames, &h.joints, &mut h.keys);
@@ -217,6 +217,97 @@ impl Hand {
             }
         }
         at(hi)
+    }
+
+    /// Closes every digit onto an object, as a hand grasps: each finger's
+    /// flexions grow together from straight to their limits, and the thumb
+    /// moves from open toward opposition, each stopping where it first
+    /// presses [`PRESS`] into the object. A digit that never reaches it
+    /// ends fully closed. Other angles are kept. Returns the pose.
+    pub(super) fn grasp_pose(&self, id: u32) -> Result<Pose, crate::hand::HandError> {
+        let shape = self
+            .collisions
+            .objects()
+            .iter()
+            .find(|o| o.id == id)
+            .map(|o| o.shape)
+            .ok_or_else(|| crate::hand::HandError::UnknownName {
+                kind: "object id",
+                name: id.to_string(),
+                hint: "add an object first (addSphere, addPlane, addCapsule)".into(),
+            })?;
+        let mut w = self.clone();
+        let base = self.angles;
+        let depth = |h: &mut Hand, pose: &Pose, d: Digit| {
+            h.rig.pose(pose, &mut h.frames, &mut h.joints);
+            h.sweeps[d.index()].update(&h.rig, &h.frames, &h.joints, &mut h.keys);
+            h.collisions
+                .digit_spheres(d)
+                .map(|i| {
+                    let c = h.collisions.centre_on(i, &h.sweeps);
+                    h.collisions.spheres()[i].radius - shape.distance(c).0
+                })
+                .fold(f32::NEG_INFINITY, f32::max)
+        };
+        let mut pose = base;
+        for d in Digit::ALL {
+            // The digit's path: s = 0 open, s = 1 fully closed.
+            let mut open = pose;
+            let mut closed = pose;
+            let dofs = if d == Digit::Thumb {
+                let targets = [
+                    (Joint::Cmc, Axis::Flex, -10.0, 5.0),
+                    (Joint::Cmc, Axis::Abd, 45.0, 40.0),
+                    (Joint::Cmc, Axis::Twist, 10.0, 45.0),
+                    (Joint::Mcp, Axis::Flex, 0.0, 50.0),
+                    (Joint::Ip, Axis::Flex, 0.0, 70.0),
+                ];
+                let mut dofs = Vec::new();
+                for (j, a, from, to) in targets {
+                    if let Some(i) = dof::find(d, j, a) {
+                        let (lo, hi) = self.limits[i];
+                        open[i] = f32::to_radians(from).clamp(lo, hi);
+                        closed[i] = f32::to_radians(to).clamp(lo, hi);
+                        dofs.push(i);
+                    }
+                }
+                dofs
+            } else {
+                let dofs = flex_dofs(d);
+                for &i in &dofs {
+                    let (lo, hi) = self.limits[i];
+                    open[i] = 0.0f32.clamp(lo, hi);
+                    closed[i] = hi;
+                }
+                dofs
+            };
+            let at = |s: f32| {
+                let mut p = pose;
+                for &i in &dofs {
+                    p[i] = open[i] + (closed[i] - open[i]) * s;
+                }
+                p
+            };
+            if depth(&mut w, &at(0.0), d) >= PRESS {
+                pose = at(0.0);
+                continue;
+            }
+            let (mut lo, mut hi) = (0.0f32, 1.0f32);
+            if depth(&mut w, &at(1.0), d) < PRESS {
+                pose = at(1.0);
+                continue;
+            }
+            for _ in 0..STEPS {
+                let mid = 0.5 * (lo + hi);
+                if depth(&mut w, &at(mid), d) >= PRESS {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            pose = at(hi);
+        }
+        Ok(pose)
     }
 
     /// Finishes a preset's angles for this hand (see the module docs).

@@ -1,0 +1,468 @@
+//! Folding at joints, collision detection and response, on the default hand
+//! and the WebXR hand, checked against an independent exact count of
+//! intersecting skin triangles (`common/intersect.rs`).
+
+#[path = "common/intersect.rs"]
+mod intersect;
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+use sweephand::hand::collide::{Part, Shape};
+use sweephand::hand::{Digit, Hand, HandError, Side};
+
+const WEBXR: &[u8] = include_bytes!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/hands/webxr-generic-hand-right.glb"
+));
+
+fn hands() -> Vec<(&'static str, Hand)> {
+    vec![
+        ("default", Hand::default_hand(Side::Right, 7500).unwrap()),
+        ("webxr", Hand::from_glb(WEBXR).unwrap()),
+    ]
+}
+
+fn set(h: &mut Hand, fold: bool, resolve: bool) {
+    h.set_option("foldAtJoints", f32::from(u8::from(fold))).unwrap();
+    h.set_option("resolveCollisions", f32::from(u8::from(resolve)))
+        .unwrap();
+}
+
+fn intersections(h: &Hand) -> usize {
+    let canon = intersect::weld(&h.rest_mesh().positions);
+    intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len()
+}
+
+/// A 35 mm ball resting on the palm, grasped. Returns its id.
+fn hold_ball(h: &mut Hand) -> u32 {
+    h.set_preset("flat").unwrap();
+    h.update();
+    let basis = h.palm().surface().basis_at(0.55, 0.5);
+    let (p, n) = h.palm().point_normal(&basis);
+    let radius = 0.035;
+    let id = h
+        .add_object(Shape::Sphere {
+            center: p + n * (radius + 0.004),
+            radius,
+        })
+        .unwrap();
+    h.grasp(id).unwrap();
+    id
+}
+
+fn touching(h: &Hand, a: Part, b: Part) -> bool {
+    h.contacts()
+        .iter()
+        .any(|c| (c.a == a && c.b == b) || (c.a == b && c.b == a))
+}
+
+/// Intersecting triangle pairs with folding and the response off, then on.
+/// The bounds are the counts measured when this was written (see
+/// `cargo run --release --example intersections`), with a little room:
+/// the method does not reach zero everywhere, and the note says where.
+#[test]
+fn folding_and_response_remove_most_intersections() {
+    let bound: HashMap<(&str, &str), usize> = [
+        (("default", "fist"), 80),
+        (("default", "pinch"), 140),
+        (("default", "ok"), 85),
+        (("default", "victory"), 75),
+        (("default", "ball"), 32),
+        (("webxr", "fist"), 70),
+        (("webxr", "pinch"), 9),
+        (("webxr", "ok"), 4),
+        (("webxr", "victory"), 21),
+        (("webxr", "ball"), 2),
+    ]
+    .into_iter()
+    .collect();
+    for (name, mut h) in hands() {
+        for pose in ["fist", "pinch", "ok", "victory", "ball"] {
+            let ball = if pose == "ball" {
+                Some(hold_ball(&mut h))
+            } else {
+                h.set_preset(pose).unwrap();
+                None
+            };
+            set(&mut h, false, false);
+            h.update();
+            let off = intersections(&h);
+            set(&mut h, true, true);
+            h.update();
+            let on = intersections(&h);
+            println!("{name} {pose}: {off} intersecting pairs off, {on} on");
+            assert!(
+                on <= bound[&(name, pose)],
+                "{name} {pose}: {on} intersecting pairs (was {off} without)"
+            );
+            assert!(on <= off, "{name} {pose}: {on} on, {off} off");
+            if let Some(id) = ball {
+                h.remove_object(id).unwrap();
+            }
+        }
+    }
+}
+
+#[test]
+fn folding_alone_removes_most_fold_intersections_at_fist() {
+    for (name, mut h) in hands() {
+        h.set_preset("fist").unwrap();
+        set(&mut h, false, false);
+        h.update();
+        let off = intersections(&h);
+        set(&mut h, true, false);
+        h.update();
+        let on = intersections(&h);
+        assert!(
+            (on as f32) < 0.5 * off as f32,
+            "{name}: folding left {on} of {off}"
+        );
+        assert!(h.folding().moved() > 0, "{name}: folding moved nothing");
+    }
+}
+
+/// The largest dihedral angle (between the normals of two triangles that
+/// share an edge) among triangles with a vertex folding moved, with and
+/// without folding: projecting onto the planes must not crease the skin
+/// more than the bent joint already does.
+#[test]
+fn the_projected_band_is_smooth() {
+    for (name, mut h) in hands() {
+        h.set_preset("fist").unwrap();
+        set(&mut h, false, false);
+        h.update();
+        let before = h.deformed().to_vec();
+        set(&mut h, true, false);
+        h.update();
+        let after = h.deformed().to_vec();
+        let moved: Vec<bool> = before
+            .iter()
+            .zip(&after)
+            .map(|(a, b)| (*a - *b).length() > 1e-6)
+            .collect();
+        let idx = h.indices();
+        let canon = intersect::weld(&h.rest_mesh().positions);
+        let mut edges: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+        for (f, t) in idx.chunks(3).enumerate() {
+            for k in 0..3 {
+                let (a, b) = (canon[t[k] as usize], canon[t[(k + 1) % 3] as usize]);
+                edges.entry((a.min(b), a.max(b))).or_default().push(f);
+            }
+        }
+        let normal = |p: &[Vec3], f: usize| {
+            let t = &idx[3 * f..3 * f + 3];
+            (p[t[1] as usize] - p[t[0] as usize])
+                .cross(p[t[2] as usize] - p[t[0] as usize])
+                .normalize_or_zero()
+        };
+        // Per edge of the band: the dihedral angle without and with folding.
+        let mut angles = Vec::new();
+        for fs in edges.values().filter(|f| f.len() == 2) {
+            let touched = fs
+                .iter()
+                .any(|&f| idx[3 * f..3 * f + 3].iter().any(|&v| moved[v as usize]));
+            if !touched {
+                continue;
+            }
+            let [off, on] = [&before, &after].map(|p| {
+                normal(p, fs[0])
+                    .dot(normal(p, fs[1]))
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees()
+            });
+            angles.push((off, on));
+        }
+        let worst_increase = angles.iter().map(|(a, b)| b - a).fold(f32::MIN, f32::max);
+        let share = |k: f32| {
+            angles.iter().filter(|(_, b)| *b > k).count() as f32 / angles.len() as f32
+        };
+        let share_off = angles.iter().filter(|(a, _)| *a > 60.0).count() as f32 / angles.len() as f32;
+        println!(
+            "{name}: {} band edges; largest dihedral increase {worst_increase:.0}°; edges over 60°: {:.1}% without folding, {:.1}% with",
+            angles.len(),
+            100.0 * share_off,
+            100.0 * share(60.0)
+        );
+        // Folding squashes the skin that the bent sweeps had already turned
+        // over inside the joint, which sharpens a few of those edges: the
+        // note reports it. This bounds it where it was measured.
+        assert!(
+            share(60.0) <= share_off + 0.02,
+            "{name}: folding creased the band ({:.1}% of its edges over 60°, {:.1}% before)",
+            100.0 * share(60.0),
+            100.0 * share_off
+        );
+    }
+}
+
+#[test]
+fn contacts_at_flat_pinch_and_fist() {
+    for (name, mut h) in hands() {
+        h.set_preset("flat").unwrap();
+        h.update();
+        assert!(
+            h.contacts().is_empty(),
+            "{name}: {} contacts at flat",
+            h.contacts().len()
+        );
+        h.set_preset("pinch").unwrap();
+        h.update();
+        assert!(
+            touching(&h, Part::Digit(Digit::Thumb), Part::Digit(Digit::Index)),
+            "{name}: thumb and index do not touch at pinch"
+        );
+        h.set_preset("fist").unwrap();
+        h.update();
+        for c in h.contacts() {
+            assert!(c.depth > 0.0 && c.depth.is_finite(), "{name}: {c:?}");
+            assert!((c.normal.length() - 1.0).abs() < 1e-4, "{name}: {c:?}");
+            assert!(c.position.is_finite(), "{name}: {c:?}");
+            assert_ne!(c.a, c.b, "{name}: a part touching itself");
+        }
+        assert!(
+            touching(&h, Part::Digit(Digit::Thumb), Part::Digit(Digit::Index)),
+            "{name}: the thumb does not lie on the index at fist"
+        );
+    }
+}
+
+/// Fingertips against the palm at `fist`: on the WebXR hand the middle,
+/// ring and little fingertips press on the palm; its index lands on the
+/// thenar, outside the palm-control surface. The default hand's fingers
+/// stop short of its palm at their flexion limits (the note gives the gap).
+#[test]
+fn fist_fingertips_press_on_the_palm_of_the_webxr_hand() {
+    let mut h = Hand::from_glb(WEBXR).unwrap();
+    h.set_preset("fist").unwrap();
+    h.update();
+    for d in [Digit::Middle, Digit::Ring, Digit::Little] {
+        let tip = h.collisions().digit_spheres(d).end - 1;
+        let r = h.collisions().spheres()[tip].radius;
+        let centre = h.collisions().centres()[tip];
+        let near_tip = h.contacts().iter().any(|c| {
+            c.a == Part::Palm && c.b == Part::Digit(d) && (c.position - centre).length() < 2.0 * r
+        });
+        assert!(near_tip, "webxr: the {} tip does not touch the palm", d.name());
+    }
+}
+
+#[test]
+fn a_grasped_ball_touches_every_finger_that_closes_on_it() {
+    for (name, mut h) in hands() {
+        let id = hold_ball(&mut h);
+        h.update();
+        let ball = Part::Object(id);
+        let touched: Vec<Digit> = Digit::ALL
+            .into_iter()
+            .filter(|&d| touching(&h, Part::Digit(d), ball))
+            .collect();
+        assert!(
+            touched.len() >= 4 && touched.contains(&Digit::Thumb),
+            "{name}: the ball touches only {touched:?}"
+        );
+        // Resolved, no skin is left inside the ball.
+        let Shape::Sphere { center, radius } = h.objects()[0].shape else {
+            unreachable!()
+        };
+        let deepest = h
+            .deformed()
+            .iter()
+            .map(|p| radius - (*p - center).length())
+            .fold(f32::NEG_INFINITY, f32::max);
+        assert!(deepest <= 0.0, "{name}: skin {deepest} m inside the ball");
+        // Off, the same pose sinks into it.
+        set(&mut h, true, false);
+        h.update();
+        let sunk = h
+            .deformed()
+            .iter()
+            .map(|p| radius - (*p - center).length())
+            .fold(f32::NEG_INFINITY, f32::max);
+        assert!(sunk > 0.0, "{name}: the grasp does not press on the ball");
+    }
+}
+
+/// The hand laid palm down on a table that is 4 mm too high: the palm and
+/// fingers flatten onto it.
+#[test]
+fn a_table_plane_pushes_skin_out_of_it() {
+    let mut h = Hand::default_hand(Side::Right, 3000).unwrap();
+    h.set_preset("flat").unwrap();
+    h.update();
+    // The palm faces +z: the table's surface is under the palm side.
+    let z = h.rig().hand.z_axis();
+    let front = h.deformed().iter().map(|p| p.dot(z)).fold(f32::NEG_INFINITY, f32::max);
+    let table = front - 0.004;
+    let id = h
+        .add_object(Shape::Plane {
+            point: z * table,
+            normal: -z,
+        })
+        .unwrap();
+    h.update();
+    let front_now = h.deformed().iter().map(|p| p.dot(z)).fold(f32::NEG_INFINITY, f32::max);
+    assert!(front_now <= table, "skin at {front_now}, table at {table}");
+    let on: Vec<Part> = h
+        .contacts()
+        .iter()
+        .filter(|c| c.b == Part::Object(id))
+        .map(|c| c.a)
+        .collect();
+    assert!(!on.is_empty(), "no contact with the table");
+    h.move_object(id, z * (front + 0.01)).unwrap();
+    h.update();
+    assert!(!h.contacts().iter().any(|c| c.b == Part::Object(id)));
+}
+
+/// Animating from flat to fist in small steps, no vertex jumps: the
+/// largest step with the response on stays within a few times the largest
+/// step without it (contacts fade in over a margin, they do not switch on).
+#[test]
+fn the_response_is_continuous_while_a_pose_animates() {
+    for (name, mut h) in hands() {
+        let (a, b) = (h.preset("flat").unwrap(), h.preset("fist").unwrap());
+        let mut worst = [0.0f32; 2];
+        for (k, on) in [false, true].into_iter().enumerate() {
+            set(&mut h, on, on);
+            let mut prev: Option<Vec<Vec3>> = None;
+            for i in 0..=120 {
+                let s = i as f32 / 120.0;
+                let mut pose = a;
+                for (p, (x, y)) in pose.iter_mut().zip(a.iter().zip(&b)) {
+                    *p = x + (y - x) * s;
+                }
+                h.set_angles(&pose).unwrap();
+                h.update();
+                if let Some(prev) = &prev {
+                    let step = prev
+                        .iter()
+                        .zip(h.deformed())
+                        .map(|(p, q)| (*p - *q).length())
+                        .fold(0.0, f32::max);
+                    worst[k] = worst[k].max(step);
+                }
+                prev = Some(h.deformed().to_vec());
+            }
+        }
+        println!(
+            "{name}: largest step {:.2} mm off, {:.2} mm on",
+            worst[0] * 1e3,
+            worst[1] * 1e3
+        );
+        assert!(
+            worst[1] <= 3.0 * worst[0],
+            "{name}: a vertex jumps {} m in one step (without: {})",
+            worst[1],
+            worst[0]
+        );
+    }
+}
+
+#[test]
+fn rest_is_untouched_with_everything_on() {
+    for (name, mut h) in hands() {
+        let id = h
+            .add_object(Shape::Sphere {
+                center: h.rest_mesh().bounds().1 + Vec3::splat(1.0),
+                radius: 0.05,
+            })
+            .unwrap();
+        h.set_preset("rest").unwrap();
+        h.update();
+        let e = h
+            .deformed()
+            .iter()
+            .zip(&h.rest_mesh().positions)
+            .map(|(a, b)| (*a - *b).length())
+            .fold(0.0, f32::max);
+        assert!(e <= 1e-4, "{name}: rest moved by {e} m");
+        assert!(h.contacts().is_empty(), "{name}: contacts at rest");
+        h.remove_object(id).unwrap();
+    }
+}
+
+#[test]
+fn bad_objects_and_options_are_refused_and_change_nothing() {
+    let mut h = Hand::default_hand(Side::Left, 2000).unwrap();
+    let id = h
+        .add_object(Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: 0.03,
+        })
+        .unwrap();
+    let before = h.objects().to_vec();
+    let bad = [
+        Shape::Sphere {
+            center: Vec3::new(f32::NAN, 0.0, 0.0),
+            radius: 0.03,
+        },
+        Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: -1.0,
+        },
+        Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: f32::INFINITY,
+        },
+        Shape::Plane {
+            point: Vec3::ZERO,
+            normal: Vec3::ZERO,
+        },
+        Shape::Capsule {
+            a: Vec3::ZERO,
+            b: Vec3::X,
+            radius: 0.0,
+        },
+    ];
+    for s in bad {
+        let e = h.add_object(s).unwrap_err();
+        assert!(
+            matches!(e, HandError::NotFinite(_) | HandError::InvalidArgument(_)),
+            "{s:?}: {e}"
+        );
+        assert!(h.set_object(id, s).is_err());
+    }
+    assert!(h.move_object(id, Vec3::splat(f32::NAN)).is_err());
+    let e = h.move_object(999, Vec3::ZERO).unwrap_err();
+    assert!(e.to_string().contains("999"), "{e}");
+    assert!(h.remove_object(999).is_err());
+    assert_eq!(h.objects(), &before[..]);
+    for (name, v) in [
+        ("sphereSpacing", 0.0),
+        ("sphereSpacing", 1.0),
+        ("planeStep", 0.001),
+        ("sphereSpacing", f32::NAN),
+    ] {
+        let spacing = h.option("sphereSpacing").unwrap();
+        assert!(h.set_option(name, v).is_err(), "{name} = {v}");
+        assert_eq!(h.option("sphereSpacing").unwrap(), spacing);
+    }
+    assert!(h.set_option("collide", 1.0).is_err());
+    // A rebuild keeps the objects.
+    h.set_option("sphereSpacing", 0.008).unwrap();
+    assert_eq!(h.objects(), &before[..]);
+    assert_eq!(h.option("sphereSpacing").unwrap(), 0.008);
+}
+
+#[test]
+fn sampling_intervals_set_the_number_of_primitives() {
+    let mut h = Hand::default_hand(Side::Right, 2000).unwrap();
+    let n = h.collisions().spheres().len();
+    let planes = h.collisions().planes().count();
+    h.set_option("sphereSpacing", 0.008).unwrap();
+    h.set_option("planeStep", 0.2).unwrap();
+    assert!(h.collisions().spheres().len() < n);
+    assert!(h.collisions().planes().count() < planes);
+    // Joint spheres stay at every IP, PIP and DIP.
+    let joints = h.collisions().spheres().iter().filter(|s| s.joint).count();
+    assert_eq!(joints, 1 + 2 * 4);
+    h.set_preset("pinch").unwrap();
+    h.update();
+    assert!(touching(
+        &h,
+        Part::Digit(Digit::Thumb),
+        Part::Digit(Digit::Index)
+    ));
+}
