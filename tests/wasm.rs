@@ -105,3 +105,27 @@ fn broken_glb_is_a_clear_error() {
     let e = message(JsHand::from_glb(&WEBXR[..WEBXR.len() / 2]).err().unwrap());
     assert!(e.contains("glb") || e.contains("truncated"), "{e}");
 }
+
+#[wasm_bindgen_test]
+fn contacts_objects_and_options_inside_wasm() {
+    let mut h = JsHand::default_hand(Some(opts("left", 3000.0).into())).unwrap();
+    h.set_preset("pinch").unwrap();
+    h.update();
+    let c = h.contacts().to_vec();
+    assert!(!c.is_empty() && c.len() % 9 == 0, "{} numbers", c.len());
+    let thumb_index = c
+        .chunks(9)
+        .any(|k| (k[7] as u32, k[8] as u32) == (0, 1) || (k[7] as u32, k[8] as u32) == (1, 0));
+    assert!(thumb_index, "no thumb–index contact at pinch");
+    assert_eq!(JsHand::part_name(5), "palm");
+    assert_eq!(JsHand::part_name(9), "object:3");
+    let e = message(h.add_sphere(&[f32::NAN, 0.0, 0.0], 0.03).unwrap_err());
+    assert!(e.contains("not a finite number"), "{e}");
+    let id = h.add_sphere(&[0.0, 0.0, 0.0], 0.03).unwrap();
+    h.move_object(id, &[1.0, 1.0, 1.0]).unwrap();
+    h.remove_object(id).unwrap();
+    let e = message(h.remove_object(id).unwrap_err());
+    assert!(e.contains(&format!("no object has id {id}")), "{e}");
+    h.set_option("resolveCollisions", JsValue::FALSE).unwrap();
+    assert_eq!(h.get_option("resolveCollisions").unwrap(), 0.0);
+}

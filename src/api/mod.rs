@@ -54,8 +54,10 @@ export interface PalmSurfaceDebug {
   points: Float32Array;
   /** 1 for each of the 10 moving interpolation points, 0 for the others. */
   moving: Uint8Array;
-  /** The surface sampled on a `samples` × `samples` grid of (u, v), x, y, z each. */
+  /** The surface sampled on a `samples` × `samples` grid of (u, v), x, y, z each (u major). */
   surface: Float32Array;
+  /** The unit normal at each sample, pointing out of the palm (x, y, z each): where a ball rests. */
+  normals: Float32Array;
   samples: number;
 }
 "#;
@@ -535,16 +537,20 @@ impl JsHand {
         set(&o, "moving", &js_sys::Uint8Array::from(&moving[..]).into());
         const SAMPLES: usize = 17;
         let mut surf = Vec::with_capacity(SAMPLES * SAMPLES * 3);
+        let mut normals = Vec::with_capacity(SAMPLES * SAMPLES * 3);
         for i in 0..SAMPLES {
             for k in 0..SAMPLES {
                 let (u, v) = (
                     i as f32 / (SAMPLES - 1) as f32,
                     k as f32 / (SAMPLES - 1) as f32,
                 );
-                surf.extend_from_slice(&palm.surface().eval(u, v).to_array());
+                let (p, n) = palm.point_normal(&palm.surface().basis_at(u, v));
+                surf.extend_from_slice(&p.to_array());
+                normals.extend_from_slice(&n.to_array());
             }
         }
         set(&o, "surface", &Float32Array::from(&surf[..]).into());
+        set(&o, "normals", &Float32Array::from(&normals[..]).into());
         set(&o, "samples", &(SAMPLES as u32).into());
         o.unchecked_into()
     }

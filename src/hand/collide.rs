@@ -339,6 +339,15 @@ impl Accum {
     }
 }
 
+/// The error for an object id that is not there.
+pub(crate) fn no_object(id: u32, known: &[String]) -> HandError {
+    HandError::InvalidArgument(if known.is_empty() {
+        format!("no object has id {id}: there are no objects")
+    } else {
+        format!("no object has id {id}; the objects are {}", known.join(", "))
+    })
+}
+
 fn smoothstep(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
     x * x * (3.0 - 2.0 * x)
@@ -764,15 +773,7 @@ impl Collisions {
         self.objects
             .iter_mut()
             .find(|o| o.id == id)
-            .ok_or_else(|| HandError::UnknownName {
-                kind: "object id",
-                name: id.to_string(),
-                hint: if known.is_empty() {
-                    "there are no objects".into()
-                } else {
-                    format!("objects are {}", known.join(", "))
-                },
-            })
+            .ok_or_else(|| no_object(id, &known))
     }
 
     /// Replaces an object's shape (keeping its id).

@@ -231,10 +231,14 @@ impl Hand {
             .iter()
             .find(|o| o.id == id)
             .map(|o| o.shape)
-            .ok_or_else(|| crate::hand::HandError::UnknownName {
-                kind: "object id",
-                name: id.to_string(),
-                hint: "add an object first (addSphere, addPlane, addCapsule)".into(),
+            .ok_or_else(|| {
+                let known: Vec<String> = self
+                    .collisions
+                    .objects()
+                    .iter()
+                    .map(|o| o.id.to_string())
+                    .collect();
+                crate::hand::collide::no_object(id, &known)
             })?;
         let mut w = self.clone();
         let base = self.angles;
