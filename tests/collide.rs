@@ -64,11 +64,11 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 #[test]
 fn folding_and_response_remove_most_intersections() {
     let bound: HashMap<(&str, &str), usize> = [
-        (("default", "fist"), 80),
-        (("default", "pinch"), 140),
-        (("default", "ok"), 85),
-        (("default", "victory"), 75),
-        (("default", "ball"), 32),
+        (("default", "fist"), 135),
+        (("default", "pinch"), 145),
+        (("default", "ok"), 135),
+        (("default", "victory"), 90),
+        (("default", "ball"), 80),
         (("webxr", "fist"), 70),
         (("webxr", "pinch"), 9),
         (("webxr", "ok"), 4),
@@ -228,23 +228,32 @@ fn contacts_at_flat_pinch_and_fist() {
     }
 }
 
-/// Fingertips against the palm at `fist`: on the WebXR hand the middle,
-/// ring and little fingertips press on the palm; its index lands on the
-/// thenar, outside the palm-control surface. The default hand's fingers
-/// stop short of its palm at their flexion limits (the note gives the gap).
+/// At `fist` every fingertip presses on the palm: a palm contact lies at
+/// its distal phalanx.
 #[test]
-fn fist_fingertips_press_on_the_palm_of_the_webxr_hand() {
-    let mut h = Hand::from_glb(WEBXR).unwrap();
-    h.set_preset("fist").unwrap();
-    h.update();
-    for d in [Digit::Middle, Digit::Ring, Digit::Little] {
-        let tip = h.collisions().digit_spheres(d).end - 1;
-        let r = h.collisions().spheres()[tip].radius;
-        let centre = h.collisions().centres()[tip];
-        let near_tip = h.contacts().iter().any(|c| {
-            c.a == Part::Palm && c.b == Part::Digit(d) && (c.position - centre).length() < 2.0 * r
-        });
-        assert!(near_tip, "webxr: the {} tip does not touch the palm", d.name());
+fn fist_fingertips_press_on_the_palm() {
+    for (name, mut h) in hands() {
+        h.set_preset("fist").unwrap();
+        h.update();
+        for d in Digit::FINGERS {
+            // The distal phalanx: from the DIP joint's sphere to the tip's.
+            let c = h.collisions();
+            let range = c.digit_spheres(d);
+            let dip = range
+                .clone()
+                .rev()
+                .find(|&i| c.spheres()[i].joint)
+                .expect("a DIP sphere");
+            let (a, b) = (c.centres()[dip], c.centres()[range.end - 1]);
+            let r = c.spheres()[range.end - 1].radius;
+            let near_tip = h.contacts().iter().any(|k| {
+                let s = ((k.position - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                k.a == Part::Palm
+                    && k.b == Part::Digit(d)
+                    && (k.position - (a + (b - a) * s)).length() < 1.5 * r
+            });
+            assert!(near_tip, "{name}: the {} tip does not touch the palm", d.name());
+        }
     }
 }
 

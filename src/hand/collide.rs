@@ -55,7 +55,7 @@ pub const CROSS_FLEX: f32 = 40.0 * std::f32::consts::PI / 180.0;
 const EASE: f32 = 10.0 * std::f32::consts::PI / 180.0;
 
 /// A contact starts to push this far (metres) before its primitives touch.
-pub const MARGIN: f32 = 0.001;
+pub const MARGIN: f32 = 0.003;
 
 /// The palm planes cover `u` in `[0, PALM_U]` (see [`super::palm`]'s rows).
 pub const PALM_U: f32 = 0.8;
@@ -721,6 +721,32 @@ impl Collisions {
         deepest
     }
 
+    /// How deep digit `a`'s spheres from `t = from_t` on press into the palm
+    /// planes as of the last detection: the deepest overlap less how far its sphere lies outside
+    /// the plane's disc, which is continuous as a sphere slides across the
+    /// discs' edges (for fitting poses by bisection).
+    #[must_use]
+    pub fn palm_press(&self, a: Digit, from_t: f32) -> f32 {
+        let np = self.planes.len();
+        let mut deepest = f32::NEG_INFINITY;
+        for i in self.digit_spheres(a).filter(|&i| self.spheres[i].t >= from_t) {
+            let (c, r) = (self.centres[i], self.spheres[i].radius);
+            for k in 0..np {
+                let (s, n) = (self.plane_points[k], self.plane_normals[k]);
+                let h = (c - s).dot(n);
+                let half = self.planes[k].half;
+                let lateral = (c - s - n * h).length();
+                // Beside a disc, only a sphere in front of its plane counts.
+                if h < -r || lateral > 2.0 * half || (lateral > half && h < 0.0) {
+                    continue;
+                }
+                let d = r - self.allow_sp[i * np + k] - h - (lateral - half).max(0.0);
+                deepest = deepest.max(d);
+            }
+        }
+        deepest
+    }
+
     /// Current sphere centres.
     #[must_use]
     pub fn centres(&self) -> &[Vec3] {
@@ -942,9 +968,14 @@ impl Collisions {
                     let fade = cull
                         * (1.0 - smoothstep((lateral - half) / half))
                         * smoothstep((h + 2.0 * r) / r);
-                    let depth = r - allow - h;
+                    // Beside its disc, a plane reports a sphere in front of
+                    // it by what overlap is left after the distance from the
+                    // disc (so a contact does not appear at full depth as a
+                    // sphere slides onto the disc).
+                    let beside = (lateral - half).max(0.0);
+                    let depth = r - allow - h - beside;
                     let point = c - n * (0.5 * (h + r));
-                    if depth > 0.0 && lateral <= half && h >= -r {
+                    if depth > 0.0 && h >= -r && (beside == 0.0 || h >= 0.0) {
                         self.push_contact(Contact {
                             position: point,
                             normal: n,

@@ -75,11 +75,14 @@
 //!   little 53.3 mm. These are measured on the palmar side from the finger's
 //!   base crease, which lies at the web, about a third of the way up the
 //!   proximal phalanx (for the thumb, from the MCP crease). With the joint
-//!   spacing above and 2.5 mm of flesh beyond the tip joint, this hand's
+//!   spacing above and 3 mm of flesh beyond the tip joint, this hand's
 //!   lengths measured that way are within 9 % of these figures.
 //!
 //! Palm about 84 mm wide at the MCP line, 95 mm from the wrist joint to the
-//! middle MCP, 24 to 30 mm thick; finger radii 9.8 mm at the base of the
+//! middle MCP, about 24 mm thick at the MCP line and 34 mm over the middle
+//! of the palm, with the metacarpals about 10 mm under the back of the hand
+//! and 24 mm behind the palm's skin (flexor tendons and palmar fat: so that a
+//! fist's fingertips reach the palm, as they do on real hands); finger radii 9.8 mm at the base of the
 //! middle finger tapering to 7.1 mm at its tip; a 28 mm wrist stub. The thumb
 //! is radially abducted 38° from the index metacarpal in the palm plane,
 //! palmarly abducted 18° and pronated 60°; the fingers fan from +8.5° (index)
@@ -193,7 +196,7 @@ const THUMB_LENGTHS: [f32; 3] = [32.5, 33.8, 14.9];
 const THUMB_RADII: [f32; 4] = [12.5, 11.4, 10.2, 8.9];
 
 /// Flesh beyond the tip joint along the digit's axis.
-const TIP_FLESH: f32 = 2.5;
+const TIP_FLESH: f32 = 3.0;
 /// Dorso-palmar thickness over width of the fingers' cross-sections.
 const FINGER_FLATTEN: f32 = 0.88;
 /// The same for the thumb.
@@ -412,6 +415,11 @@ struct Palm {
     tile_n: [i32; 2],
 }
 
+/// Extra palmar soft tissue over the palm, mm (see [`palm_surfaces`]).
+const PALMAR_EXTRA: f32 = 11.0;
+/// How much closer to the metacarpals the back of the hand is, mm.
+const DORSAL_LESS: f32 = 4.0;
+
 /// Smallest half-thickness of the palm, mm.
 const PALM_MIN_HALF_THICKNESS: f32 = 3.0;
 /// Edge of the palm's tiles, mm.
@@ -629,6 +637,18 @@ fn palm_surfaces(x: f32, y: f32) -> (f32, f32) {
         );
     // A slightly hollow palm centre.
     zp -= 1.0 * bump(p, Vec2::new(-4.0, 55.0), 28.0);
+    // The flexor tendons and palmar fat put the palm's skin farther in front
+    // of the metacarpals than behind them: PALMAR_EXTRA more over the palm
+    // (and the back DORSAL_LESS closer), easing to nothing at the wrist and
+    // at the MCP line, where the fingers' bases take over.
+    let step = |x: f32| {
+        let x = x.clamp(0.0, 1.0);
+        x * x * (3.0 - 2.0 * x)
+    };
+    // From the heel of the palm to the MCP line; the wrist keeps its size.
+    let ease = step((y + 20.0) / 30.0) * (1.0 - step((y - 55.0) / 35.0));
+    zp += PALMAR_EXTRA * ease;
+    zd += DORSAL_LESS * ease;
     (zd, zp)
 }
 

@@ -9,7 +9,6 @@
 //! primitives.
 
 use super::Hand;
-use crate::hand::collide::Part;
 use crate::hand::dof::{self, Axis, Joint, Pose};
 use crate::hand::skeleton::Digit;
 
@@ -50,14 +49,13 @@ fn thumb_dofs() -> Vec<usize> {
 }
 
 impl Hand {
-    /// The deepest contact of `digit` with the palm in the last update.
+    /// How deep `digit`'s distal phalanx (its tip) presses into the palm
+    /// in the last update (see
+    /// [`crate::hand::collide::Collisions::palm_press`]).
     fn palm_depth(&self, digit: Digit) -> f32 {
-        self.collisions
-            .contacts()
-            .iter()
-            .filter(|c| c.a == Part::Palm && c.b == Part::Digit(digit))
-            .map(|c| c.depth)
-            .fold(0.0, f32::max)
+        let s = &self.sweeps[digit.index()];
+        let dip = s.joint_param(digit.joints().len() - 2);
+        self.collisions.palm_press(digit, dip)
     }
 
     fn scaled(&self, base: &Pose, curls: &[Curl], s: &[f32]) -> Pose {
@@ -77,7 +75,7 @@ impl Hand {
     fn bisect(&mut self, base: &Pose, curls: &[Curl]) -> Pose {
         let mut lo: Vec<f32> = curls.iter().map(|c| c.lo).collect();
         let mut hi: Vec<f32> = curls.iter().map(|c| c.hi).collect();
-        // Curls that never reach their target keep the preset's own angles.
+        // A finger that never reaches the palm closes as far as it can.
         let pose = self.scaled(base, curls, &hi);
         self.angles = pose;
         self.update();
@@ -100,7 +98,8 @@ impl Hand {
         let s: Vec<f32> = reaches
             .iter()
             .zip(&hi)
-            .map(|(&r, &h)| if r { h } else { 1.0 })
+            .zip(curls)
+            .map(|((&r, &h), c)| if r { h } else { c.hi })
             .collect();
         self.scaled(base, curls, &s)
     }
@@ -337,7 +336,7 @@ impl Hand {
                     dofs: flex_dofs(d),
                     digit: d,
                     lo: 0.5,
-                    hi: 1.25,
+                    hi: 1.35,
                 })
                 .collect();
             pose = w.bisect(&pose, &curls);
