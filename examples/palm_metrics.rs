@@ -66,6 +66,10 @@ fn main() {
         let rest_frames = h.rig().rest_frames;
         let thinnest_rest = depth(&rest, &rest_frames);
         h.set_preset("fist").unwrap();
+        // The palm stage alone: folding and the collision response (which
+        // presses the fingertips into the palm) come after it.
+        h.set_option("foldAtJoints", 0.0).unwrap();
+        h.set_option("resolveCollisions", 0.0).unwrap();
         h.set_option("palmSurface", 0.0).unwrap();
         h.update();
         let sweeps = h.deformed().to_vec();

@@ -165,31 +165,25 @@ impl Hand {
     }
 
     /// Lays the thumb onto the curled fingers: it closes from an open
-    /// thumb (out in front of the palm) along a straight path in its DOFs
-    /// toward the preset's thumb, and stops where it first presses
-    /// [`PRESS`] onto the fingers or the palm.
+    /// thumb (out in front of the palm, or to the side if that one already
+    /// touches) along a straight path in its DOFs toward the preset's
+    /// thumb, and stops where it first presses [`PRESS`] onto the fingers or
+    /// the palm.
     fn lay_thumb(&mut self, base: &Pose) -> Pose {
-        let open: [(Joint, Axis, f32); 5] = [
-            (Joint::Cmc, Axis::Flex, -20.0),
-            (Joint::Cmc, Axis::Abd, 45.0),
-            (Joint::Cmc, Axis::Twist, 20.0),
-            (Joint::Mcp, Axis::Flex, 5.0),
-            (Joint::Ip, Axis::Flex, 5.0),
+        // Open thumbs to close from, tried in turn until one is clear of the
+        // fingers: in front of the palm, then out to the side.
+        const OPEN: [[f32; 5]; 3] = [
+            [-20.0, 45.0, 20.0, 5.0, 5.0],
+            [-45.0, 20.0, 10.0, 0.0, 0.0],
+            [-60.0, 5.0, 0.0, 0.0, 0.0],
         ];
-        let mut from = *base;
-        for (j, a, deg) in open {
-            if let Some(i) = dof::find(Digit::Thumb, j, a) {
-                let (lo, hi) = self.limits[i];
-                from[i] = deg.to_radians().clamp(lo, hi);
-            }
-        }
-        let at = |s: f32| -> Pose {
-            let mut p = *base;
-            for i in thumb_dofs() {
-                p[i] = from[i] + (base[i] - from[i]) * s;
-            }
-            p
-        };
+        let axes: [(Joint, Axis); 5] = [
+            (Joint::Cmc, Axis::Flex),
+            (Joint::Cmc, Axis::Abd),
+            (Joint::Cmc, Axis::Twist),
+            (Joint::Mcp, Axis::Flex),
+            (Joint::Ip, Axis::Flex),
+        ];
         let fingers = Digit::FINGERS;
         let depth = |h: &mut Hand, pose: &Pose| {
             h.rig.pose(pose, &mut h.frames, &mut h.joints);
@@ -200,22 +194,39 @@ impl Hand {
                 .depth_between(Digit::Thumb, &fingers, &h.sweeps)
                 .max(h.collisions.depth_in_rest_palm(Digit::Thumb, &h.sweeps))
         };
-        if depth(self, &at(1.0)) < PRESS {
+        if depth(self, base) < PRESS {
             return *base;
         }
-        let (mut lo, mut hi) = (0.0f32, 1.0f32);
-        if depth(self, &at(0.0)) >= PRESS {
-            return at(0.0);
-        }
-        for _ in 0..STEPS {
-            let mid = 0.5 * (lo + hi);
-            if depth(self, &at(mid)) >= PRESS {
-                hi = mid;
-            } else {
-                lo = mid;
+        for open in OPEN {
+            let mut from = *base;
+            for ((j, a), deg) in axes.iter().zip(open) {
+                if let Some(i) = dof::find(Digit::Thumb, *j, *a) {
+                    let (lo, hi) = self.limits[i];
+                    from[i] = deg.to_radians().clamp(lo, hi);
+                }
             }
+            let at = |s: f32| -> Pose {
+                let mut p = *base;
+                for i in thumb_dofs() {
+                    p[i] = from[i] + (base[i] - from[i]) * s;
+                }
+                p
+            };
+            if depth(self, &at(0.0)) >= PRESS {
+                continue;
+            }
+            let (mut lo, mut hi) = (0.0f32, 1.0f32);
+            for _ in 0..STEPS {
+                let mid = 0.5 * (lo + hi);
+                if depth(self, &at(mid)) >= PRESS {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return at(hi);
         }
-        at(hi)
+        *base
     }
 
     /// Closes every digit onto an object, as a hand grasps: each finger's
