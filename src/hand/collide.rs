@@ -4,14 +4,17 @@
 //!
 //! **Primitives.** Spheres along each digit at sampled values of its sweep's
 //! `t` (every [`Settings::sphere_spacing`] metres of the rest sweep, from a
-//! third of the way up the first phalanx, where the web ends, to the tip),
-//! plus one at every IP, PIP and DIP joint. A sphere's radius comes from the
-//! binding distances `d` of the digit's own vertices around its `t` (the
-//! 90th percentile, so the sphere holds the skin's widest extent); the last
-//! sphere sits inside the fingertip's cap. Tangent planes sit at sampled
-//! `(u, v)` of the palm-control surface (a grid of step
-//! [`Settings::plane_step`]), each a disc of half the sample spacing. All of
-//! them move with the sweeps and the surface.
+//! third of the way up a finger's first phalanx, where the web ends, and a
+//! fifth of the way up the thumb's, to the tip), plus one at every IP, PIP
+//! and DIP joint. A sphere's radius comes from the binding distances `d` of
+//! the digit's own vertices around its `t` (the 90th percentile, so the
+//! sphere holds the skin's widest extent); the last sphere sits inside the
+//! fingertip's cap. Tangent planes sit at sampled `(u, v)` of the
+//! palm-control surface (a grid of step [`Settings::plane_step`] over the
+//! palm proper, `u` up to [`PALM_U`]), each standing for a disc of 0.6 of
+//! the distance to its neighbours. All of them move with the sweeps and the
+//! surface. Overlap the primitives already have at rest (the rest mesh does
+//! not intersect itself) is the approximation's, and is not counted.
 //!
 //! **Detection.** Pairs that cannot touch in this pose are culled by the
 //! joint angles first (a finger whose joints bend less than
@@ -27,9 +30,10 @@
 //! normal by the same soft floor as folding, fading out with distance from
 //! the contact point. Both sides give way, so surfaces flatten against each
 //! other. Objects are rigid: skin inside an object is pushed out to its
-//! surface, vertex by vertex. Every step is continuous in the pose (a
-//! contact fades in over [`MARGIN`] before the spheres touch), so an
-//! animated pose does not jitter.
+//! surface, vertex by vertex. Every step is continuous in the pose: a
+//! contact fades in over [`MARGIN`] before the spheres touch, and pairs at
+//! the edge of what is tested (culled by angles, beside a plane's disc) ease
+//! in, so an animated pose does not snap.
 
 use glam::{Vec2, Vec3};
 
@@ -402,15 +406,14 @@ pub struct Collisions {
     moved: u32,
 }
 
-/// Which digit, and how far along it, each vertex's skin is: `None` for the
+/// Which digit, and how far along it, a vertex's skin is: `None` for the
 /// palm (and back of the hand) short of the digit's sphere chain.
-fn digit_of(bindings: &Bindings, sweeps: &[Sweep; 5], v: usize, start: &[f32; 5]) -> Option<(Digit, f32)> {
+fn digit_of(bindings: &Bindings, v: usize, start: &[f32; 5]) -> Option<(Digit, f32)> {
     let d = bindings.primary[v];
     let b = bindings
         .of(v)
         .iter()
         .find(|b| b.sweep as usize == d.index())?;
-    let _ = sweeps;
     (b.t() >= start[d.index()] && b.weight > 0.5).then(|| (d, b.t()))
 }
 
@@ -448,7 +451,7 @@ impl Collisions {
             start[s.digit.index()] = a + past * (b - a);
         }
         let owner: Vec<Option<(Digit, f32)>> = (0..n)
-            .map(|v| digit_of(bindings, sweeps, v, &start))
+            .map(|v| digit_of(bindings, v, &start))
             .collect();
         let mut spheres = Vec::new();
         let mut digit_range = [(0, 0); 5];
@@ -938,9 +941,9 @@ impl Collisions {
         }
         // Digits against the palm planes.
         let base = self.spheres.len();
-        for a in 0..5 {
+        for (a, &bent) in flex.iter().enumerate() {
             let cull = if a > 0 {
-                smoothstep((flex[a] - PALM_REACH_FLEX) / EASE)
+                smoothstep((bent - PALM_REACH_FLEX) / EASE)
             } else {
                 1.0
             };

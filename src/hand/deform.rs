@@ -322,7 +322,7 @@ impl Hand {
     }
 
     /// The angles of a preset on this hand (clamped to its limits). Presets
-    /// about contact are fitted to the hand's proportions (see [`fit`]): a
+    /// about contact are fitted to the hand's proportions: a
     /// fist's fingers curl until they press on the palm and its thumb onto
     /// the fingers; a pinch's thumb and index close until their tips meet.
     pub fn preset(&self, name: &str) -> Result<Pose, HandError> {
@@ -456,8 +456,11 @@ impl Hand {
         self.collisions.remove_object(id)
     }
 
-    /// Grasps an object: closes every digit until it presses on it (see
-    /// [`fit`]) and sets those angles. Takes effect at the next update.
+    /// Grasps an object: each finger's flexions grow together from straight,
+    /// and the thumb moves from open toward opposition, each stopping where
+    /// it first presses 1 mm into the object (a digit that never reaches it
+    /// ends fully closed); other angles are kept. Takes effect at the next
+    /// update.
     pub fn grasp(&mut self, id: u32) -> Result<(), HandError> {
         self.angles = self.grasp_pose(id)?;
         Ok(())
