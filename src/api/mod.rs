@@ -456,6 +456,26 @@ impl JsHand {
         o.unchecked_into()
     }
 
+    /// The pose and palm lines as a short URL-safe string (base64url, no
+    /// padding; a pose with the default creases is 54 characters), for
+    /// sharing a pose in a URL. `decodeState` restores it. The format is in
+    /// `docs/state-format.md` of the repository.
+    #[wasm_bindgen(js_name = encodeState)]
+    pub fn encode_state(&self) -> String {
+        self.inner.encode_state()
+    }
+
+    /// Restores a pose and palm lines from `encodeState`'s string (angles
+    /// within their quantisation step, about 0.05°; strokes within 1/4095).
+    /// Throws, leaving the hand as it was, for garbage, a truncated or
+    /// damaged string (it carries a checksum), a newer version or more than
+    /// 16,384 characters. A leading `#` is ignored, so `location.hash` can be
+    /// passed as it is. Call `update()` after.
+    #[wasm_bindgen(js_name = decodeState)]
+    pub fn decode_state(&mut self, s: &str) -> Result<(), JsError> {
+        self.inner.decode_state(s).map_err(js_err)
+    }
+
     /// Adds a palm line: a stroke of `u, v` pairs on the palm surface
     /// (`u` from the wrist to the fingers, `v` from the thumb side to the
     /// little-finger side, both in [0, 1]; points outside are clipped into

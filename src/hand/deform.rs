@@ -78,6 +78,9 @@ pub struct Hand {
     folding: Folding,
     collisions: Collisions,
     options: Options,
+    /// Ids of the default creases this hand was made with (still there
+    /// unless removed).
+    creases: Vec<u32>,
     /// Presets already fitted to this hand, in the order of `PRESET_NAMES`.
     fitted: [Option<Pose>; PRESET_NAMES.len()],
     // Per-update state and output buffers, allocated once.
@@ -111,7 +114,8 @@ impl Hand {
         // The creases are dormant at rest, so the positions from_mesh made
         // stand as they are.
         for crease in palm::default_creases() {
-            hand.palm.add_line(&crease, CREASE_WIDTH, CREASE_DEPTH)?;
+            let id = hand.palm.add_line(&crease, CREASE_WIDTH, CREASE_DEPTH)?;
+            hand.creases.push(id);
         }
         Ok(hand)
     }
@@ -166,6 +170,7 @@ impl Hand {
             collisions,
             options: Options::default(),
             fitted: [None; PRESET_NAMES.len()],
+            creases: Vec::new(),
             angles: rig.rest_pose,
             weld,
             limits,
@@ -501,7 +506,59 @@ impl Hand {
 
     /// Removes every palm line.
     pub fn clear_palm_lines(&mut self) {
+        self.creases.clear();
         self.palm.clear_lines();
+    }
+
+    /// The pose and palm lines as a short URL-safe string (see
+    /// [`super::state`]); [`Hand::decode_state`] restores it.
+    #[must_use]
+    pub fn encode_state(&self) -> String {
+        let lines = self.palm.lines();
+        let creases = !self.creases.is_empty()
+            && self
+                .creases
+                .iter()
+                .all(|id| lines.iter().any(|l| l.id == *id));
+        let others = lines
+            .iter()
+            .filter(|l| !(creases && self.creases.contains(&l.id)))
+            .map(|l| super::state::LineState {
+                points: l.points.clone(),
+                width: l.width,
+                depth: l.depth,
+            })
+            .collect();
+        super::state::encode(&super::state::State {
+            pose: self.angles,
+            creases,
+            lines: others,
+        })
+    }
+
+    /// Restores a pose and palm lines from [`Hand::encode_state`]'s string
+    /// (angles within their quantisation step, clamped to this hand's
+    /// limits; strokes within 1/4095 in `u` and `v`). Garbage, a truncated
+    /// or damaged string, a newer version or a string over
+    /// [`super::state::MAX_CHARS`] is an error naming the problem, and the
+    /// hand is left as it was. Takes effect at the next update.
+    pub fn decode_state(&mut self, s: &str) -> Result<(), HandError> {
+        let state = super::state::decode(s)?;
+        self.set_angles(&state.pose)?;
+        self.palm.clear_lines();
+        self.creases.clear();
+        if state.creases {
+            for crease in palm::default_creases() {
+                let id = self.palm.add_line(&crease, CREASE_WIDTH, CREASE_DEPTH)?;
+                self.creases.push(id);
+            }
+        }
+        for l in &state.lines {
+            // Decoded lines are always valid (2+ points in [0, 1]², width
+            // and depth in range), so this cannot fail half way.
+            self.palm.add_line(&l.points, l.width, l.depth)?;
+        }
+        Ok(())
     }
 
     /// The palm lines.

@@ -13,6 +13,7 @@
 //!   Joints).
 //! - [`collide`]: collision primitives, contacts, objects and the response
 //!   (§Collision among Fingers, Thumb and Palm).
+//! - [`state`]: the pose-sharing codec.
 //! - [`deform`]: the [`Hand`] that ties it together and deforms every update.
 //! - [`default_hand`]: the project's own procedurally generated hand.
 //! - [`gltf_import`]: rigged glTF 2.0 hands.
@@ -28,6 +29,7 @@ pub mod gltf_import;
 pub mod mesh;
 pub mod palm;
 pub mod skeleton;
+pub mod state;
 pub mod sweep;
 #[cfg(test)]
 pub(crate) mod synthetic;
