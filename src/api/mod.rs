@@ -63,6 +63,15 @@ export interface PalmSurfaceDebug {
 "#;
 
 #[wasm_bindgen(typescript_custom_section)]
+const TS_GLB: &str = r#"
+/** Options for {@link Hand.toGlb}. */
+export interface GlbOptions {
+  /** Also write the skeleton and skin weights (default false). */
+  skinned?: boolean;
+}
+"#;
+
+#[wasm_bindgen(typescript_custom_section)]
 const TS_COLLISION: &str = r#"
 /** Collision primitives, for drawing overlays ({@link Hand.collisionDebug}). */
 export interface CollisionDebug {
@@ -90,6 +99,9 @@ extern "C" {
     /// The array `Hand.palmLines` returns.
     #[wasm_bindgen(typescript_type = "PalmLineInfo[]")]
     pub type PalmLineArray;
+    /// Options object for `Hand.toGlb`.
+    #[wasm_bindgen(typescript_type = "GlbOptions")]
+    pub type GlbOptions;
     /// What `Hand.collisionDebug` returns.
     #[wasm_bindgen(typescript_type = "CollisionDebug")]
     pub type CollisionDebugInfo;
@@ -454,6 +466,28 @@ impl JsHand {
         }
         set(&o, "foldPlanes", &Float32Array::from(&folds[..]).into());
         o.unchecked_into()
+    }
+
+    /// The posed hand (as of the last `update()`) as a glTF 2.0 binary:
+    /// positions, normals, indices and the input's UVs where it had them.
+    /// With `{ skinned: true }` it also holds the 25-joint skeleton (WebXR
+    /// joint names, this pose as the bind pose) and four weights a vertex,
+    /// so Blender or three.js can keep posing it.
+    #[wasm_bindgen(js_name = toGlb)]
+    pub fn to_glb(&self, options: Option<GlbOptions>) -> Result<Vec<u8>, JsError> {
+        let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+        let skinned = if o.is_object() {
+            let v = Reflect::get(&o, &"skinned".into()).unwrap_or(JsValue::UNDEFINED);
+            if v.is_undefined() {
+                false
+            } else {
+                v.as_bool()
+                    .ok_or_else(|| JsError::new("skinned must be a boolean"))?
+            }
+        } else {
+            false
+        };
+        Ok(self.inner.to_glb(skinned))
     }
 
     /// The pose and palm lines as a short URL-safe string (base64url, no

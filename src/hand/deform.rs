@@ -264,6 +264,19 @@ impl Hand {
         &self.joint_positions
     }
 
+    /// Posed bone frames after the last update (see [`BONE_COUNT`]).
+    #[must_use]
+    pub fn bone_frames(&self) -> &[Frame; BONE_COUNT] {
+        &self.frames
+    }
+
+    /// The posed hand as a glTF 2.0 binary (see [`super::gltf_export`]);
+    /// `skinned` adds a skeleton and weights.
+    #[must_use]
+    pub fn to_glb(&self, skinned: bool) -> Vec<u8> {
+        super::gltf_export::export_glb(self, skinned)
+    }
+
     /// Every DOF name, in a fixed order.
     pub fn dof_names() -> impl Iterator<Item = &'static str> {
         DOFS.iter().map(|d| d.name)

@@ -16,7 +16,8 @@
 //! - [`state`]: the pose-sharing codec.
 //! - [`deform`]: the [`Hand`] that ties it together and deforms every update.
 //! - [`default_hand`]: the project's own procedurally generated hand.
-//! - [`gltf_import`]: rigged glTF 2.0 hands.
+//! - [`gltf_import`]: rigged glTF 2.0 hands; [`gltf_export`]: writing the
+//!   posed hand as `.glb`.
 
 pub mod binding;
 pub mod collide;
@@ -25,6 +26,7 @@ pub mod deform;
 pub mod dof;
 pub mod error;
 pub mod fold;
+pub mod gltf_export;
 pub mod gltf_import;
 pub mod mesh;
 pub mod palm;
