@@ -24,7 +24,8 @@ fn hands() -> Vec<(&'static str, Hand)> {
 }
 
 fn set(h: &mut Hand, fold: bool, resolve: bool) {
-    h.set_option("foldAtJoints", f32::from(u8::from(fold))).unwrap();
+    h.set_option("foldAtJoints", f32::from(u8::from(fold)))
+        .unwrap();
     h.set_option("resolveCollisions", f32::from(u8::from(resolve)))
         .unwrap();
 }
@@ -175,10 +176,10 @@ fn the_projected_band_is_smooth() {
             angles.push((off, on));
         }
         let worst_increase = angles.iter().map(|(a, b)| b - a).fold(f32::MIN, f32::max);
-        let share = |k: f32| {
-            angles.iter().filter(|(_, b)| *b > k).count() as f32 / angles.len() as f32
-        };
-        let share_off = angles.iter().filter(|(a, _)| *a > 60.0).count() as f32 / angles.len() as f32;
+        let share =
+            |k: f32| angles.iter().filter(|(_, b)| *b > k).count() as f32 / angles.len() as f32;
+        let share_off =
+            angles.iter().filter(|(a, _)| *a > 60.0).count() as f32 / angles.len() as f32;
         println!(
             "{name}: {} band edges; largest dihedral increase {worst_increase:.0}°; edges over 60°: {:.1}% without folding, {:.1}% with",
             angles.len(),
@@ -252,7 +253,11 @@ fn fist_fingertips_press_on_the_palm() {
                     && k.b == Part::Digit(d)
                     && (k.position - (a + (b - a) * s)).length() < 1.5 * r
             });
-            assert!(near_tip, "{name}: the {} tip does not touch the palm", d.name());
+            assert!(
+                near_tip,
+                "{name}: the {} tip does not touch the palm",
+                d.name()
+            );
         }
     }
 }
@@ -302,7 +307,11 @@ fn a_table_plane_pushes_skin_out_of_it() {
     h.update();
     // The palm faces +z: the table's surface is under the palm side.
     let z = h.rig().hand.z_axis();
-    let front = h.deformed().iter().map(|p| p.dot(z)).fold(f32::NEG_INFINITY, f32::max);
+    let front = h
+        .deformed()
+        .iter()
+        .map(|p| p.dot(z))
+        .fold(f32::NEG_INFINITY, f32::max);
     let table = front - 0.004;
     let id = h
         .add_object(Shape::Plane {
@@ -311,7 +320,11 @@ fn a_table_plane_pushes_skin_out_of_it() {
         })
         .unwrap();
     h.update();
-    let front_now = h.deformed().iter().map(|p| p.dot(z)).fold(f32::NEG_INFINITY, f32::max);
+    let front_now = h
+        .deformed()
+        .iter()
+        .map(|p| p.dot(z))
+        .fold(f32::NEG_INFINITY, f32::max);
     assert!(front_now <= table, "skin at {front_now}, table at {table}");
     let on: Vec<Part> = h
         .contacts()

@@ -45,7 +45,10 @@ fn same_lines(a: &Hand, b: &Hand) -> Result<(), String> {
         if (x.width - y.width).abs() > 0.5 * 0.01 / 255.0 + 1e-7
             || (x.depth - y.depth).abs() > 0.5 * 0.005 / 255.0 + 1e-7
         {
-            return Err(format!("width/depth {} {} vs {} {}", x.width, x.depth, y.width, y.depth));
+            return Err(format!(
+                "width/depth {} {} vs {} {}",
+                x.width, x.depth, y.width, y.depth
+            ));
         }
     }
     Ok(())
@@ -60,7 +63,9 @@ fn every_preset_round_trips_within_the_quantisation_step_and_fits_in_100_charact
             let s = h.encode_state();
             lengths.push(format!("{preset} {}", s.len()));
             assert!(s.len() <= 100, "{name} {preset}: {} characters", s.len());
-            assert!(s.bytes().all(|c| c.is_ascii_alphanumeric() || c == b'-' || c == b'_'));
+            assert!(s
+                .bytes()
+                .all(|c| c.is_ascii_alphanumeric() || c == b'-' || c == b'_'));
             let mut other = Hand::default_hand(Side::Left, 2000).unwrap();
             if name == "webxr" {
                 other = Hand::from_glb(WEBXR).unwrap();
@@ -88,7 +93,8 @@ fn sketched_lines_round_trip() {
         })
         .collect();
     h.add_palm_line(&stroke, 0.003, 0.001).unwrap();
-    h.add_palm_line(&[0.1, 0.1, 0.9, 0.8], 0.006, 0.004).unwrap();
+    h.add_palm_line(&[0.1, 0.1, 0.9, 0.8], 0.006, 0.004)
+        .unwrap();
     h.set_preset("ok").unwrap();
     let s = h.encode_state();
     println!("default creases + 2 sketched lines: {} characters", s.len());
@@ -116,7 +122,8 @@ fn sketched_lines_round_trip() {
 fn a_version_1_string_keeps_decoding() {
     let mut h = Hand::default_hand(Side::Right, 2000).unwrap();
     h.set_preset("victory").unwrap();
-    h.add_palm_line(&[0.2, 0.2, 0.5, 0.6, 0.7, 0.7], 0.004, 0.002).unwrap();
+    h.add_palm_line(&[0.2, 0.2, 0.5, 0.6, 0.7, 0.7], 0.004, 0.002)
+        .unwrap();
     let frozen = V1;
     let decoded = state::decode(frozen).unwrap();
     assert!(decoded.creases);
@@ -137,7 +144,8 @@ const V1: &str = include_str!("state_v1.txt");
 fn bad_strings_are_refused_with_a_reason_and_change_nothing() {
     let mut h = Hand::default_hand(Side::Right, 2000).unwrap();
     h.set_preset("pinch").unwrap();
-    h.add_palm_line(&[0.3, 0.3, 0.6, 0.5], 0.004, 0.002).unwrap();
+    h.add_palm_line(&[0.3, 0.3, 0.6, 0.5], 0.004, 0.002)
+        .unwrap();
     let good = h.encode_state();
     let angles = *h.angles();
     let lines = h.palm_lines().to_vec();
@@ -195,7 +203,11 @@ fn encode_raw(body: &[u8]) -> String {
     for &b in len.iter().chain(body) {
         crc ^= (b as u16) << 8;
         for _ in 0..8 {
-            crc = if crc & 0x8000 != 0 { (crc << 1) ^ 0x1021 } else { crc << 1 };
+            crc = if crc & 0x8000 != 0 {
+                (crc << 1) ^ 0x1021
+            } else {
+                crc << 1
+            };
         }
     }
     let mut all = body.to_vec();

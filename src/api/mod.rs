@@ -63,6 +63,15 @@ export interface PalmSurfaceDebug {
 "#;
 
 #[wasm_bindgen(typescript_custom_section)]
+const TS_TRACKER: &str = r#"
+/** Options for {@link Hand.setFromLandmarks} and {@link Hand.setFromXRJoints}. */
+export interface TrackerOptions {
+  /** Which hand the tracked points are of: `'left'` or `'right'` (any case); default: this hand's side. */
+  handedness?: string;
+}
+"#;
+
+#[wasm_bindgen(typescript_custom_section)]
 const TS_GLB: &str = r#"
 /** Options for {@link Hand.toGlb}. */
 export interface GlbOptions {
@@ -99,6 +108,9 @@ extern "C" {
     /// The array `Hand.palmLines` returns.
     #[wasm_bindgen(typescript_type = "PalmLineInfo[]")]
     pub type PalmLineArray;
+    /// Options object for `Hand.setFromLandmarks` and `setFromXRJoints`.
+    #[wasm_bindgen(typescript_type = "TrackerOptions")]
+    pub type TrackerOptions;
     /// Options object for `Hand.toGlb`.
     #[wasm_bindgen(typescript_type = "GlbOptions")]
     pub type GlbOptions;
@@ -136,6 +148,23 @@ fn vec3(a: &[f32], what: &str) -> Result<glam::Vec3, JsError> {
         )));
     }
     Ok(glam::Vec3::from_slice(a))
+}
+
+fn handedness(options: Option<TrackerOptions>) -> Result<Option<Side>, JsError> {
+    let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+    if !o.is_object() {
+        return Ok(None);
+    }
+    let v = Reflect::get(&o, &"handedness".into()).unwrap_or(JsValue::UNDEFINED);
+    if v.is_undefined() {
+        return Ok(None);
+    }
+    let s = v
+        .as_string()
+        .ok_or_else(|| JsError::new("handedness must be 'left' or 'right'"))?;
+    Side::parse(&s.to_lowercase())
+        .map(Some)
+        .ok_or_else(|| JsError::new(&format!("handedness {s:?} is neither 'left' nor 'right'")))
 }
 
 fn js_err(e: HandError) -> JsError {
@@ -448,9 +477,17 @@ impl JsHand {
         }
         set(&o, "spheres", &Float32Array::from(&spheres[..]).into());
         let parts: Vec<u8> = c.spheres().iter().map(|s| s.digit.index() as u8).collect();
-        set(&o, "sphereParts", &js_sys::Uint8Array::from(&parts[..]).into());
+        set(
+            &o,
+            "sphereParts",
+            &js_sys::Uint8Array::from(&parts[..]).into(),
+        );
         let joints: Vec<u8> = c.spheres().iter().map(|s| u8::from(s.joint)).collect();
-        set(&o, "jointSpheres", &js_sys::Uint8Array::from(&joints[..]).into());
+        set(
+            &o,
+            "jointSpheres",
+            &js_sys::Uint8Array::from(&joints[..]).into(),
+        );
         let mut planes = Vec::new();
         for (p, n, r) in c.planes() {
             planes.extend_from_slice(&p.to_array());
@@ -466,6 +503,37 @@ impl JsHand {
         }
         set(&o, "foldPlanes", &Float32Array::from(&folds[..]).into());
         o.unchecked_into()
+    }
+
+    /// Fits the angles (within their limits) to MediaPipe Hands' 21 world
+    /// landmarks: wrist; thumb CMC, MCP, IP, tip; then MCP, PIP, DIP, tip of
+    /// each finger; x, y, z each (63 numbers, any units and placement: only
+    /// directions count). `handedness` (`'left'` / `'right'`, any case, as
+    /// MediaPipe labels it) is the hand the landmarks are of; another side's
+    /// are mirrored onto this hand. Call `update()` after. Throws, changing
+    /// nothing, for a wrong count, NaN or a degenerate palm.
+    #[wasm_bindgen(js_name = setFromLandmarks)]
+    pub fn set_from_landmarks(
+        &mut self,
+        points: &[f32],
+        options: Option<TrackerOptions>,
+    ) -> Result<(), JsError> {
+        let side = handedness(options)?;
+        self.inner.set_from_landmarks(points, side).map_err(js_err)
+    }
+
+    /// Fits the angles to the 25 WebXR hand joints, in `XRHand` order: 75
+    /// numbers (positions) or 400 (the 4 × 4 poses `XRFrame.fillPoses`
+    /// writes). `handedness` as for `setFromLandmarks` (an `XRInputSource`'s
+    /// `handedness`).
+    #[wasm_bindgen(js_name = setFromXRJoints)]
+    pub fn set_from_xr_joints(
+        &mut self,
+        poses: &[f32],
+        options: Option<TrackerOptions>,
+    ) -> Result<(), JsError> {
+        let side = handedness(options)?;
+        self.inner.set_from_xr_joints(poses, side).map_err(js_err)
     }
 
     /// The posed hand (as of the last `update()`) as a glTF 2.0 binary:

@@ -348,7 +348,10 @@ pub(crate) fn no_object(id: u32, known: &[String]) -> HandError {
     HandError::InvalidArgument(if known.is_empty() {
         format!("no object has id {id}: there are no objects")
     } else {
-        format!("no object has id {id}; the objects are {}", known.join(", "))
+        format!(
+            "no object has id {id}; the objects are {}",
+            known.join(", ")
+        )
     })
 }
 
@@ -450,9 +453,8 @@ impl Collisions {
             let past = if s.digit == Digit::Thumb { 0.2 } else { 0.35 };
             start[s.digit.index()] = a + past * (b - a);
         }
-        let owner: Vec<Option<(Digit, f32)>> = (0..n)
-            .map(|v| digit_of(bindings, v, &start))
-            .collect();
+        let owner: Vec<Option<(Digit, f32)>> =
+            (0..n).map(|v| digit_of(bindings, v, &start)).collect();
         let mut spheres = Vec::new();
         let mut digit_range = [(0, 0); 5];
         let mut centres = Vec::new();
@@ -531,7 +533,9 @@ impl Collisions {
                     sphere_vertices.items.push(v as u32);
                 }
             }
-            sphere_vertices.offsets.push(sphere_vertices.items.len() as u32);
+            sphere_vertices
+                .offsets
+                .push(sphere_vertices.items.len() as u32);
         }
         // Palm planes on a (u, v) grid.
         let steps = (1.0 / settings.plane_step).round().max(1.0) as usize;
@@ -549,7 +553,11 @@ impl Collisions {
                 let (p, nrm) = palm.rest_point_normal(&basis);
                 plane_points.push(p);
                 plane_normals.push(nrm);
-                planes.push(PlaneSpec { uv, basis, half: 0.0 });
+                planes.push(PlaneSpec {
+                    uv,
+                    basis,
+                    half: 0.0,
+                });
             }
         }
         for i in 0..=steps {
@@ -581,7 +589,9 @@ impl Collisions {
                     plane_vertices.items.push(v as u32);
                 }
             }
-            plane_vertices.offsets.push(plane_vertices.items.len() as u32);
+            plane_vertices
+                .offsets
+                .push(plane_vertices.items.len() as u32);
         }
         let flex = Digit::ALL.map(|d| {
             let joints: [Joint; 3] = if d == Digit::Thumb {
@@ -732,7 +742,10 @@ impl Collisions {
     pub fn palm_press(&self, a: Digit, from_t: f32) -> f32 {
         let np = self.planes.len();
         let mut deepest = f32::NEG_INFINITY;
-        for i in self.digit_spheres(a).filter(|&i| self.spheres[i].t >= from_t) {
+        for i in self
+            .digit_spheres(a)
+            .filter(|&i| self.spheres[i].t >= from_t)
+        {
             let (c, r) = (self.centres[i], self.spheres[i].radius);
             for k in 0..np {
                 let (s, n) = (self.plane_points[k], self.plane_normals[k]);

@@ -523,6 +523,45 @@ impl Hand {
         self.palm.clear_lines();
     }
 
+    /// Fits the DOFs (within their limits) to MediaPipe Hands' 21 world
+    /// landmarks, x, y, z each (see [`super::track`]). `side` is the hand
+    /// the landmarks are of (this hand's when `None`); the other side's are
+    /// mirrored. The descent starts from the current angles, so a stream of
+    /// frames stays continuous. The hand is unchanged on error.
+    pub fn set_from_landmarks(
+        &mut self,
+        points: &[f32],
+        side: Option<Side>,
+    ) -> Result<(), HandError> {
+        let tracked = super::track::from_landmarks(points)?;
+        self.angles = super::track::fit(
+            &self.rig,
+            &self.limits,
+            &tracked,
+            side.unwrap_or(self.rig.side),
+            &self.angles,
+        )?;
+        Ok(())
+    }
+
+    /// Fits the DOFs to the 25 WebXR joints: 75 numbers (positions) or 400
+    /// (4 × 4 poses, column-major). As [`Hand::set_from_landmarks`].
+    pub fn set_from_xr_joints(
+        &mut self,
+        data: &[f32],
+        side: Option<Side>,
+    ) -> Result<(), HandError> {
+        let tracked = super::track::from_xr_joints(data)?;
+        self.angles = super::track::fit(
+            &self.rig,
+            &self.limits,
+            &tracked,
+            side.unwrap_or(self.rig.side),
+            &self.angles,
+        )?;
+        Ok(())
+    }
+
     /// The pose and palm lines as a short URL-safe string (see
     /// [`super::state`]); [`Hand::decode_state`] restores it.
     #[must_use]

@@ -134,7 +134,10 @@ pub fn export_glb(hand: &Hand, skinned: bool) -> Vec<u8> {
         (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
         |(lo, hi), &p| (lo.min(p), hi.max(p)),
     );
-    let v = bin.view(&f32_bytes(pos.iter().flat_map(|p| p.to_array())), Some(34962));
+    let v = bin.view(
+        &f32_bytes(pos.iter().flat_map(|p| p.to_array())),
+        Some(34962),
+    );
     accessors.push(format!(
         r#"{{"bufferView":{v},"componentType":5126,"count":{n},"type":"VEC3","min":[{},{},{}],"max":[{},{},{}]}}"#,
         num(lo.x), num(lo.y), num(lo.z), num(hi.x), num(hi.y), num(hi.z)
@@ -153,7 +156,9 @@ pub fn export_glb(hand: &Hand, skinned: bool) -> Vec<u8> {
     }
     let idx = hand.indices();
     let v = bin.view(
-        &idx.iter().flat_map(|i| i.to_le_bytes()).collect::<Vec<u8>>(),
+        &idx.iter()
+            .flat_map(|i| i.to_le_bytes())
+            .collect::<Vec<u8>>(),
         Some(34963),
     );
     let indices = accessors.len();

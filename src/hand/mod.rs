@@ -13,7 +13,8 @@
 //!   Joints).
 //! - [`collide`]: collision primitives, contacts, objects and the response
 //!   (§Collision among Fingers, Thumb and Palm).
-//! - [`state`]: the pose-sharing codec.
+//! - [`state`]: the pose-sharing codec; [`track`]: poses from MediaPipe
+//!   landmarks and WebXR joints.
 //! - [`deform`]: the [`Hand`] that ties it together and deforms every update.
 //! - [`default_hand`]: the project's own procedurally generated hand.
 //! - [`gltf_import`]: rigged glTF 2.0 hands; [`gltf_export`]: writing the
@@ -35,6 +36,7 @@ pub mod state;
 pub mod sweep;
 #[cfg(test)]
 pub(crate) mod synthetic;
+pub mod track;
 
 pub use deform::Hand;
 pub use error::HandError;

@@ -129,11 +129,9 @@ fn unbase64url(s: &str) -> Result<Vec<u8>, HandError> {
             '0'..='9' => c as u32 - '0' as u32 + 52,
             '-' => 62,
             '_' => 63,
-            _ => {
-                return Err(HandError::InvalidArgument(format!(
-                    "not a sweephand state string: {c:?} at position {i} is not a base64url character"
-                )))
-            }
+            _ => return Err(HandError::InvalidArgument(format!(
+                "not a sweephand state string: {c:?} at position {i} is not a base64url character"
+            ))),
         };
         bits = (bits << 6) | v;
         count += 6;
@@ -251,7 +249,9 @@ pub fn decode(s: &str) -> Result<State, HandError> {
     }
     let s = s.trim_start_matches('#');
     if s.is_empty() {
-        return Err(HandError::InvalidArgument("the state string is empty".into()));
+        return Err(HandError::InvalidArgument(
+            "the state string is empty".into(),
+        ));
     }
     let bytes = unbase64url(s)?;
     if bytes.len() < 4 {
