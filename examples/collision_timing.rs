@@ -48,7 +48,9 @@ fn main() {
         if pose == "ball" {
             h.set_preset("flat").unwrap();
             h.update();
-            let (p, n) = h.palm().point_normal(&h.palm().surface().basis_at(0.55, 0.5));
+            let (p, n) = h
+                .palm()
+                .point_normal(&h.palm().surface().basis_at(0.55, 0.5));
             let id = h
                 .add_object(Shape::Sphere {
                     center: p + n * 0.039,

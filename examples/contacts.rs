@@ -22,7 +22,9 @@ fn main() {
         h.update();
         let mut pairs: std::collections::BTreeMap<String, (usize, f32)> = Default::default();
         for c in h.contacts() {
-            let e = pairs.entry(format!("{}-{}", c.a.name(), c.b.name())).or_default();
+            let e = pairs
+                .entry(format!("{}-{}", c.a.name(), c.b.name()))
+                .or_default();
             e.0 += 1;
             e.1 = e.1.max(c.depth * 1000.0);
         }

@@ -49,7 +49,10 @@ fn hold_ball(h: &mut Hand) -> u32 {
     let (p, n) = h.palm().point_normal(&basis);
     let radius = 0.035;
     let id = h
-        .add_object(Shape::Sphere { center: p + n * (radius + 0.004), radius })
+        .add_object(Shape::Sphere {
+            center: p + n * (radius + 0.004),
+            radius,
+        })
         .unwrap();
     h.grasp(id).unwrap();
     id
@@ -76,10 +79,18 @@ fn main() {
             for (a, b) in &pairs {
                 let pa = part(&h, h.indices()[3 * *a as usize]);
                 let pb = part(&h, h.indices()[3 * *b as usize]);
-                let key = if pa <= pb { format!("{pa}-{pb}") } else { format!("{pb}-{pa}") };
+                let key = if pa <= pb {
+                    format!("{pa}-{pb}")
+                } else {
+                    format!("{pb}-{pa}")
+                };
                 *by.entry(key).or_default() += 1;
             }
-            line.push(format!("fold {fold} resolve {resolve}: {} {:?}", pairs.len(), by));
+            line.push(format!(
+                "fold {fold} resolve {resolve}: {} {:?}",
+                pairs.len(),
+                by
+            ));
         }
         if let Some(id) = ball {
             h.remove_object(id).unwrap();

@@ -11,7 +11,11 @@ fn crc32(data: &[u8]) -> u32 {
     for &b in data {
         c ^= b as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
     }
     !c
@@ -103,7 +107,11 @@ fn main() {
             let (a, b, c) = (q[t[0] as usize], q[t[1] as usize], q[t[2] as usize]);
             let n = (b - a).cross(c - a).normalize_or_zero();
             let shade = (0.25 + 0.75 * n.dot(Vec3::new(0.3, 0.4, 0.87).normalize()).abs()) * 255.0;
-            let colour = if n.z >= 0.0 { [shade, shade * 0.8, shade * 0.7] } else { [shade * 0.5, shade * 0.6, shade] };
+            let colour = if n.z >= 0.0 {
+                [shade, shade * 0.8, shade * 0.7]
+            } else {
+                [shade * 0.5, shade * 0.6, shade]
+            };
             let px = |v: Vec3| (v.x * scale + s as f32 / 2.0, s as f32 / 2.0 - v.y * scale);
             let (pa, pb, pc) = (px(a), px(b), px(c));
             let minx = pa.0.min(pb.0).min(pc.0).floor().max(0.0) as usize;
