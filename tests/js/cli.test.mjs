@@ -1,0 +1,78 @@
+// The `sweephand` command line, run as a user runs it.
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import validator from 'gltf-validator';
+
+const CLI = fileURLToPath(new URL('../../pkg/cli.js', import.meta.url));
+const WEBXR = fileURLToPath(new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url));
+let dir;
+let Hand;
+before(async () => {
+  dir = mkdtempSync(join(tmpdir(), 'sweephand-cli-'));
+  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
+  await mod.default();
+  Hand = mod.Hand;
+});
+after(() => rmSync(dir, { recursive: true, force: true }));
+
+const run = (...args) => spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8' });
+
+test('--help documents every option and exits 0', () => {
+  const r = run('--help');
+  assert.equal(r.status, 0);
+  for (const o of ['--hand', '--side', '--resolution', '--preset', '--state', '--pose', '--out', '--skinned']) {
+    assert.ok(r.stdout.includes(o), `--help does not mention ${o}`);
+  }
+});
+
+test('bad arguments give a clear message and exit status 2', () => {
+  const out = join(dir, 'x.glb');
+  writeFileSync(join(dir, 'bad.json'), '{"index.mcp.flex": "a lot"}');
+  for (const [args, why] of [
+    [[], /--out FILE.glb is required/],
+    [['--out'], /--out needs a value/],
+    [['--frobnicate', '-o', out], /unknown argument "--frobnicate"/],
+    [['--preset', 'fistt', '-o', out], /unknown preset name "fistt"/],
+    [['--side', 'middle', '-o', out], /--side must be left or right/],
+    [['--resolution', '10', '-o', out], /resolution 10 is outside/],
+    [['--state', 'garbage!', '-o', out], /not a base64url character/],
+    [['--pose', join(dir, 'missing.json'), '-o', out], /no such file/],
+    [['--pose', join(dir, 'bad.json'), '-o', out], /index.mcp.flex must be a finite number/],
+    [['--hand', join(dir, 'missing.glb'), '-o', out], /missing.glb/],
+  ]) {
+    const r = run(...args);
+    assert.equal(r.status, 2, `${args.join(' ')}: status ${r.status}, ${r.stderr}`);
+    assert.match(r.stderr, why, args.join(' '));
+    assert.ok(!existsSync(out), `${args.join(' ')} wrote a file`);
+  }
+});
+
+test('poses by preset, state string and JSON file, and writes valid glb files', async () => {
+  const donor = Hand.default({ resolution: 2000 });
+  donor.setPreset('victory');
+  const state = donor.encodeState();
+  writeFileSync(join(dir, 'pose.json'), JSON.stringify({ degrees: { 'index.mcp.flex': 45, 'thumb.ip.flex': 30 } }));
+  const cases = [
+    ['--preset', 'fist', '--resolution', '3000'],
+    ['--state', state, '--side', 'left', '--skinned'],
+    ['--hand', WEBXR, '--preset', 'relaxed', '--pose', join(dir, 'pose.json'), '--skinned'],
+  ];
+  for (const [k, args] of cases.entries()) {
+    const out = join(dir, `out${k}.glb`);
+    const r = run(...args, '-o', out);
+    assert.equal(r.status, 0, `${args.join(' ')}: ${r.stderr}`);
+    const bytes = new Uint8Array(readFileSync(out));
+    const report = await validator.validateBytes(bytes);
+    assert.equal(report.issues.numErrors + report.issues.numWarnings, 0, args.join(' '));
+  }
+  // The JSON pose landed: the skinned WebXR export reads back with it.
+  const posed = Hand.fromGlb(readFileSync(join(dir, 'out2.glb')));
+  assert.ok(posed.vertexCount > 1000);
+  donor.free();
+  posed.free();
+});
