@@ -6,6 +6,7 @@
 //
 //   /              -> www/
 //   /pkg/          -> pkg/            (the built npm package)
+//   /vendor/three/ -> node_modules/three (for www/examples/three.html)
 //   /shared/hands/ -> ../shared/hands/ (test meshes beside the repo, read-only)
 //
 // Listens on 127.0.0.1 only. Also usable in-process:
@@ -22,6 +23,8 @@ const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 export const MOUNTS = [
   ['/pkg/', join(ROOT, 'pkg')],
   ['/shared/hands/', join(ROOT, '..', 'shared', 'hands')],
+  // three.js from npm, for www/examples/three.html.
+  ['/vendor/three/', join(ROOT, 'node_modules', 'three')],
   ['/', join(ROOT, 'www')],
 ];
 
