@@ -148,8 +148,9 @@ pub fn fit(
             })
             .sum::<f32>()
     };
-    // Coordinate descent from `start`, from zero (flat) and from the middle
-    // of every range (half closed), three times each with a fresh step (coupled DOFs such as the thumb CMC's creep along a
+    // Coordinate descent from `start`, then (unless that already fits)
+    // from zero (flat) and from the middle of every range (half closed),
+    // three times each with a fresh step (coupled DOFs such as the thumb CMC's creep along a
     // valley), keeping the better.
     let mut best_pose = *start;
     let mut best_cost = f32::INFINITY;
@@ -190,6 +191,10 @@ pub fn fit(
         if best < best_cost {
             best_cost = best;
             best_pose = pose;
+        }
+        // Every bone within about a degree: no need for another start.
+        if best_cost < 2e-4 * targets.len() as f32 {
+            break;
         }
     }
     Ok(best_pose)
