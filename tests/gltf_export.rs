@@ -7,9 +7,8 @@ use sweephand::hand::{Hand, HandError, Side};
 #[test]
 fn exports_read_back() {
     let mut h = Hand::default_hand(Side::Left, 3000).unwrap();
-    // Read back as a bind pose, a curled finger fails the importer's check
-    // that joints run away from the wrist; a relaxed hand passes.
-    h.set_preset("relaxed").unwrap();
+    // A curled pose is a valid bind pose.
+    h.set_preset("point").unwrap();
     h.update();
     for skinned in [false, true] {
         let glb = h.to_glb(skinned);

@@ -1257,10 +1257,7 @@ fn implausible_skeletons_are_not_hands() {
     rig[6].bind = b;
     rig[9].bind = a;
     let e = import_err(&bake(&src, &rig, &Opts::default()).build());
-    assert!(
-        e.to_string().contains("not ordered away from the wrist"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("fold back on themselves"), "{e}");
 }
 
 // ---------------------------------------------------------------------------

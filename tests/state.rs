@@ -153,7 +153,7 @@ fn bad_strings_are_refused_with_a_reason_and_change_nothing() {
     flipped[10] = if flipped[10] == b'A' { b'B' } else { b'A' };
     let flipped = String::from_utf8(flipped).unwrap();
     // A truncated string fails its checksum or is not whole bytes.
-    let cut = "truncated|checksum";
+    let cut = "truncated|checksum|damaged|too short";
     let cases: Vec<(String, &str)> = vec![
         ("".into(), "empty"),
         ("hello world!".into(), "not a base64url character"),
@@ -166,7 +166,7 @@ fn bad_strings_are_refused_with_a_reason_and_change_nothing() {
         (good[..1].to_string(), cut),
         (flipped, "checksum"),
         ("A".repeat(MAX_CHARS + 1), "limit"),
-        ("Ag".to_string() + &good[2..], "version 2"),
+        ("Ag".to_string() + &good[2..], "checksum"),
         (format!("{good}AAAA"), "checksum"),
     ];
     for (s, why) in &cases {

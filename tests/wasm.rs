@@ -17,6 +17,10 @@ fn opts(side: &str, resolution: f64) -> JsValue {
     o.into()
 }
 
+fn bytes(b: &[u8]) -> JsValue {
+    js_sys::Uint8Array::from(b).into()
+}
+
 fn message(e: wasm_bindgen::JsError) -> String {
     let v: JsValue = e.into();
     js_sys::Reflect::get(&v, &"message".into())
@@ -58,10 +62,10 @@ fn left_hand_and_resolution_options() {
 
 #[wasm_bindgen_test]
 fn rest_preset_gives_back_the_webxr_mesh() {
-    let mut h = JsHand::from_glb(WEBXR).unwrap();
+    let mut h = JsHand::from_glb(bytes(WEBXR)).unwrap();
     assert_eq!(h.vertex_count(), 1360);
     let rest = h.positions().to_vec();
-    h.set_preset("fist").unwrap();
+    h.set_preset("fist".into()).unwrap();
     h.update();
     let fist = h.positions().to_vec();
     let moved = rest
@@ -70,7 +74,7 @@ fn rest_preset_gives_back_the_webxr_mesh() {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0f32, f32::max);
     assert!(moved > 0.02, "fist moved the skin only {moved} m");
-    h.set_preset("rest").unwrap();
+    h.set_preset("rest".into()).unwrap();
     h.update();
     let back = h.positions().to_vec();
     let err = rest
@@ -84,15 +88,19 @@ fn rest_preset_gives_back_the_webxr_mesh() {
 #[wasm_bindgen_test]
 fn angles_clamp_and_bad_values_leave_the_hand_unchanged() {
     let mut h = JsHand::default_hand(Some(opts("right", 2000.0).into())).unwrap();
-    let lim = h.limits("index.pip.flex").unwrap().to_vec();
-    assert_eq!(h.set_angle("index.pip.flex", 9.0).unwrap(), lim[1]);
-    let before = h.angle("index.pip.flex").unwrap();
-    let e = message(h.set_angle("index.pip.flex", f64::NAN).err().unwrap());
+    let lim = h.limits("index.pip.flex".into()).unwrap().to_vec();
+    assert_eq!(h.set_angle("index.pip.flex".into(), 9.0).unwrap(), lim[1]);
+    let before = h.angle("index.pip.flex".into()).unwrap();
+    let e = message(
+        h.set_angle("index.pip.flex".into(), f64::NAN)
+            .err()
+            .unwrap(),
+    );
     assert!(e.contains("finite"), "{e}");
-    assert_eq!(h.angle("index.pip.flex").unwrap(), before);
-    let e = message(h.set_angle("index.pop.flex", 0.1).err().unwrap());
+    assert_eq!(h.angle("index.pip.flex".into()).unwrap(), before);
+    let e = message(h.set_angle("index.pop.flex".into(), 0.1).err().unwrap());
     assert!(e.contains("index.pop.flex"), "{e}");
-    let e = message(h.set_preset("karate").err().unwrap());
+    let e = message(h.set_preset("karate".into()).err().unwrap());
     assert!(e.contains("karate"), "{e}");
     assert_eq!(h.dof_names().length(), 24);
     assert_eq!(h.preset_names().length(), 9);
@@ -100,16 +108,20 @@ fn angles_clamp_and_bad_values_leave_the_hand_unchanged() {
 
 #[wasm_bindgen_test]
 fn broken_glb_is_a_clear_error() {
-    let e = message(JsHand::from_glb(&[1, 2, 3]).err().unwrap());
+    let e = message(JsHand::from_glb(bytes(&[1, 2, 3])).err().unwrap());
     assert!(e.contains("glb"), "{e}");
-    let e = message(JsHand::from_glb(&WEBXR[..WEBXR.len() / 2]).err().unwrap());
+    let e = message(
+        JsHand::from_glb(bytes(&WEBXR[..WEBXR.len() / 2]))
+            .err()
+            .unwrap(),
+    );
     assert!(e.contains("glb") || e.contains("truncated"), "{e}");
 }
 
 #[wasm_bindgen_test]
 fn contacts_objects_and_options_inside_wasm() {
     let mut h = JsHand::default_hand(Some(opts("left", 3000.0).into())).unwrap();
-    h.set_preset("pinch").unwrap();
+    h.set_preset("pinch".into()).unwrap();
     h.update();
     let c = h.contacts().to_vec();
     assert!(!c.is_empty() && c.len() % 9 == 0, "{} numbers", c.len());
@@ -126,6 +138,13 @@ fn contacts_objects_and_options_inside_wasm() {
     h.remove_object(id).unwrap();
     let e = message(h.remove_object(id).unwrap_err());
     assert!(e.contains(&format!("no object has id {id}")), "{e}");
-    h.set_option("resolveCollisions", JsValue::FALSE).unwrap();
-    assert_eq!(h.get_option("resolveCollisions").unwrap(), 0.0);
+    h.set_option("resolveCollisions".into(), JsValue::FALSE)
+        .unwrap();
+    assert_eq!(h.get_option("resolveCollisions".into()).unwrap(), 0.0);
+    // A number where a name belongs is an error, not a trap.
+    let e = message(h.set_preset(JsValue::from_f64(42.0)).unwrap_err());
+    assert!(
+        e.contains("the preset name must be a string, not number"),
+        "{e}"
+    );
 }

@@ -167,6 +167,58 @@ fn handedness(options: Option<TrackerOptions>) -> Result<Option<Side>, JsError> 
         .ok_or_else(|| JsError::new(&format!("handedness {s:?} is neither 'left' nor 'right'")))
 }
 
+/// A string argument, or an error naming what was given instead (a
+/// non-string passed where wasm-bindgen expects `&str` would trap).
+fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {
+    v.as_string().ok_or_else(|| {
+        let got = if v.is_undefined() {
+            "undefined".to_string()
+        } else if v.is_null() {
+            "null".to_string()
+        } else {
+            v.js_typeof().as_string().unwrap_or_default()
+        };
+        JsError::new(&format!("{what} must be a string, not {got}"))
+    })
+}
+
+/// Points as flat numbers: a typed array or array of numbers as it is, or
+/// an array of `{x, y, z}` objects (MediaPipe's landmarks) or of `[x, y, z]`.
+fn float_points(v: &JsValue) -> Result<Vec<f32>, JsError> {
+    if js_sys::Array::is_array(v) {
+        let a: &js_sys::Array = v.unchecked_ref();
+        let first = a.get(0);
+        if first.is_object() {
+            let mut out = Vec::with_capacity(3 * a.length() as usize);
+            for (i, p) in a.iter().enumerate() {
+                for key in ["x", "y", "z"] {
+                    let c = if js_sys::Array::is_array(&p) {
+                        js_sys::Reflect::get_u32(
+                            &p,
+                            ["x", "y", "z"].iter().position(|k| *k == key).unwrap_or(0) as u32,
+                        )
+                    } else {
+                        Reflect::get(&p, &key.into())
+                    }
+                    .unwrap_or(JsValue::UNDEFINED);
+                    out.push(
+                        c.as_f64().ok_or_else(|| {
+                            JsError::new(&format!("point {i} has no number {key}"))
+                        })? as f32,
+                    );
+                }
+            }
+            return Ok(out);
+        }
+    }
+    if js_sys::Array::is_array(v) || js_sys::ArrayBuffer::is_view(v) {
+        return Ok(Float32Array::new(v).to_vec());
+    }
+    Err(JsError::new(
+        "points must be a Float32Array, an array of numbers or an array of {x, y, z}",
+    ))
+}
+
 fn js_err(e: HandError) -> JsError {
     JsError::new(&e.to_string())
 }
@@ -215,6 +267,25 @@ impl JsHand {
     pub fn default_hand(options: Option<HandOptions>) -> Result<JsHand, JsError> {
         let mut side = Side::Right;
         let mut resolution = default_hand::DEFAULT_RESOLUTION;
+        if let Some(o) = &options {
+            let v: &JsValue = o.as_ref();
+            if !v.is_undefined() && !v.is_null() && !v.is_object() {
+                return Err(JsError::new(
+                    "Hand.default takes an options object, e.g. { side: 'left', resolution: 7500 }",
+                ));
+            }
+            if v.is_object() {
+                let obj: &js_sys::Object = v.unchecked_ref();
+                for key in js_sys::Object::keys(obj).iter() {
+                    let k = key.as_string().unwrap_or_default();
+                    if k != "side" && k != "resolution" {
+                        return Err(JsError::new(&format!(
+                            "unknown option {k:?} for Hand.default; the options are side and resolution"
+                        )));
+                    }
+                }
+            }
+        }
         if let Some(o) = options.filter(|o| o.is_object()) {
             let s = Reflect::get(&o, &"side".into()).unwrap_or(JsValue::UNDEFINED);
             if !s.is_undefined() {
@@ -247,8 +318,44 @@ impl JsHand {
     /// named as WebXR/OpenXR, Mixamo or VRM name them. Throws with a message
     /// naming what is wrong for anything that is not a usable hand.
     #[wasm_bindgen(js_name = fromGlb)]
-    pub fn from_glb(bytes: &[u8]) -> Result<JsHand, JsError> {
-        Hand::from_glb(bytes)
+    pub fn from_glb(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] bytes: JsValue,
+    ) -> Result<JsHand, JsError> {
+        let data = if bytes.is_instance_of::<js_sys::ArrayBuffer>()
+            || js_sys::ArrayBuffer::is_view(&bytes)
+            || js_sys::Array::is_array(&bytes)
+        {
+            if let Some(view) = bytes.dyn_ref::<js_sys::DataView>() {
+                js_sys::Uint8Array::new_with_byte_offset_and_length(
+                    &view.buffer(),
+                    view.byte_offset() as u32,
+                    view.byte_length() as u32,
+                )
+                .to_vec()
+            } else if js_sys::ArrayBuffer::is_view(&bytes)
+                && !bytes.is_instance_of::<js_sys::Uint8Array>()
+            {
+                let v: js_sys::Uint8Array = bytes.clone().unchecked_into();
+                // Any other typed array: its bytes.
+                js_sys::Uint8Array::new_with_byte_offset_and_length(
+                    &v.buffer(),
+                    v.byte_offset(),
+                    v.byte_length(),
+                )
+                .to_vec()
+            } else {
+                js_sys::Uint8Array::new(&bytes).to_vec()
+            }
+        } else if bytes.is_string() {
+            return Err(JsError::new(
+                "fromGlb takes the file's bytes (a Uint8Array or ArrayBuffer), not a path or URL: read or fetch the file first",
+            ));
+        } else {
+            return Err(JsError::new(
+                "fromGlb takes the file's bytes: a Uint8Array or an ArrayBuffer",
+            ));
+        };
+        Hand::from_glb(&data)
             .map(|inner| JsHand { inner })
             .map_err(js_err)
     }
@@ -310,7 +417,11 @@ impl JsHand {
     }
 
     /// The current angle of a DOF, radians. Throws for an unknown name.
-    pub fn angle(&self, name: &str) -> Result<f32, JsError> {
+    pub fn angle(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<f32, JsError> {
+        let name = &string_arg(&name, "the DOF name")?;
         self.inner.angle(name).map_err(js_err)
     }
 
@@ -318,7 +429,12 @@ impl JsHand {
     /// Takes effect at the next `update()`. Throws for an unknown name or a
     /// value that is NaN or infinite, leaving the hand unchanged.
     #[wasm_bindgen(js_name = setAngle)]
-    pub fn set_angle(&mut self, name: &str, radians: f64) -> Result<f32, JsError> {
+    pub fn set_angle(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        radians: f64,
+    ) -> Result<f32, JsError> {
+        let name = &string_arg(&name, "the DOF name")?;
         if !radians.is_finite() {
             return Err(JsError::new(&format!(
                 "not a finite number: angle {radians} for {name}"
@@ -328,7 +444,11 @@ impl JsHand {
     }
 
     /// `[min, max]` of a DOF, radians. Throws for an unknown name.
-    pub fn limits(&self, name: &str) -> Result<Float32Array, JsError> {
+    pub fn limits(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<Float32Array, JsError> {
+        let name = &string_arg(&name, "the DOF name")?;
         let (lo, hi) = self.inner.limits(name).map_err(js_err)?;
         Ok(Float32Array::from(&[lo, hi][..]))
     }
@@ -343,7 +463,11 @@ impl JsHand {
     /// Sets every DOF to a preset's angles (takes effect at the next
     /// `update()`). Throws for an unknown name.
     #[wasm_bindgen(js_name = setPreset)]
-    pub fn set_preset(&mut self, name: &str) -> Result<(), JsError> {
+    pub fn set_preset(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<(), JsError> {
+        let name = &string_arg(&name, "the preset name")?;
         self.inner.set_preset(name).map_err(js_err)
     }
 
@@ -367,7 +491,12 @@ impl JsHand {
     /// - `planeStep` (default 0.1, 0.02 to 0.5): step of the palm's tangent
     ///   planes in (u, v).
     #[wasm_bindgen(js_name = setOption)]
-    pub fn set_option(&mut self, name: &str, value: JsValue) -> Result<(), JsError> {
+    pub fn set_option(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        value: JsValue,
+    ) -> Result<(), JsError> {
+        let name = &string_arg(&name, "the option name")?;
         let v = if let Some(b) = value.as_bool() {
             if b {
                 1.0
@@ -384,7 +513,11 @@ impl JsHand {
 
     /// The value of an option (see `setOption`); booleans read as 0 or 1.
     #[wasm_bindgen(js_name = getOption)]
-    pub fn get_option(&self, name: &str) -> Result<f32, JsError> {
+    pub fn get_option(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<f32, JsError> {
+        let name = &string_arg(&name, "the option name")?;
         self.inner.option(name).map_err(js_err)
     }
 
@@ -515,11 +648,15 @@ impl JsHand {
     #[wasm_bindgen(js_name = setFromLandmarks)]
     pub fn set_from_landmarks(
         &mut self,
-        points: &[f32],
+        #[wasm_bindgen(
+            unchecked_param_type = "Float32Array | number[] | { x: number; y: number; z: number }[]"
+        )]
+        points: JsValue,
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
         let side = handedness(options)?;
-        self.inner.set_from_landmarks(points, side).map_err(js_err)
+        let points = float_points(&points)?;
+        self.inner.set_from_landmarks(&points, side).map_err(js_err)
     }
 
     /// Fits the angles to the 25 WebXR hand joints, in `XRHand` order: 75
@@ -574,7 +711,11 @@ impl JsHand {
     /// 16,384 characters. A leading `#` is ignored, so `location.hash` can be
     /// passed as it is. Call `update()` after.
     #[wasm_bindgen(js_name = decodeState)]
-    pub fn decode_state(&mut self, s: &str) -> Result<(), JsError> {
+    pub fn decode_state(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] s: JsValue,
+    ) -> Result<(), JsError> {
+        let s = &string_arg(&s, "the state string")?;
         self.inner.decode_state(s).map_err(js_err)
     }
 

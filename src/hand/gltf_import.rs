@@ -1832,9 +1832,9 @@ fn check_hand(joints: &[Vec3; JOINT_COUNT], positions: &[Vec3]) -> Result<(), Ha
             "the skeleton measures {length:.4} m from the wrist to the middle fingertip; a hand measures about 0.12–0.30 m"
         )));
     }
-    let wrist = joints[JointId::Wrist.index()];
     for d in Digit::ALL {
         let mut prev = JointId::Wrist;
+        let mut prev_dir: Option<Vec3> = None;
         for &j in d.joints() {
             let (a, b) = (joints[prev.index()], joints[j.index()]);
             let bone = a.distance(b);
@@ -1845,14 +1845,20 @@ fn check_hand(joints: &[Vec3; JOINT_COUNT], positions: &[Vec3]) -> Result<(), Ha
                     j.webxr_name()
                 )));
             }
-            if prev != JointId::Wrist && wrist.distance(b) + 0.25 * bone < wrist.distance(a) {
-                return Err(HandError::NotAHand(format!(
-                    "the {} joints are not ordered away from the wrist: {} is nearer the wrist than {}",
-                    digit_label(d),
-                    j.webxr_name(),
-                    prev.webxr_name()
-                )));
+            // A bind pose may be curled (a fist), but no joint of a hand
+            // turns its chain back on itself.
+            let dir = (b - a) / bone;
+            if let Some(p) = prev_dir {
+                let turn = p.angle_between(dir).to_degrees();
+                if turn > 150.0 {
+                    return Err(HandError::NotAHand(format!(
+                        "the {} joints fold back on themselves: at {} the chain turns {turn:.0}° (a finger joint bends at most about 120°)",
+                        digit_label(d),
+                        prev.webxr_name()
+                    )));
+                }
             }
+            prev_dir = Some(dir);
             prev = j;
         }
     }

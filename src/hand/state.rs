@@ -129,9 +129,11 @@ fn unbase64url(s: &str) -> Result<Vec<u8>, HandError> {
             '0'..='9' => c as u32 - '0' as u32 + 52,
             '-' => 62,
             '_' => 63,
-            _ => return Err(HandError::InvalidArgument(format!(
+            _ => {
+                return Err(HandError::InvalidArgument(format!(
                 "not a sweephand state string: {c:?} at position {i} is not a base64url character"
-            ))),
+            )))
+            }
         };
         bits = (bits << 6) | v;
         count += 6;
@@ -143,6 +145,12 @@ fn unbase64url(s: &str) -> Result<Vec<u8>, HandError> {
     if count >= 6 {
         return Err(HandError::InvalidArgument(
             "the state string is truncated or has a stray character: its length is not that of whole bytes".into(),
+        ));
+    }
+    // The last character's unused bits are zero in any string we write.
+    if bits & ((1 << count) - 1) != 0 {
+        return Err(HandError::InvalidArgument(
+            "the state string's last character is not one this format writes: it is damaged or mistyped".into(),
         ));
     }
     Ok(out)
@@ -247,7 +255,7 @@ pub fn decode(s: &str) -> Result<State, HandError> {
             "the state string is {chars} characters long; the limit is {MAX_CHARS}"
         )));
     }
-    let s = s.trim_start_matches('#');
+    let s = s.trim().trim_start_matches('#');
     if s.is_empty() {
         return Err(HandError::InvalidArgument(
             "the state string is empty".into(),
@@ -256,22 +264,22 @@ pub fn decode(s: &str) -> Result<State, HandError> {
     let bytes = unbase64url(s)?;
     if bytes.len() < 4 {
         return Err(HandError::InvalidArgument(format!(
-            "the state string is truncated: {} bytes is too short for any state",
+            "not a valid sweephand state string: {} byte(s) is too short for any state",
             bytes.len()
         )));
+    }
+    let (body, crc) = bytes.split_at(bytes.len() - 2);
+    if checksum(body) != u16::from_be_bytes([crc[0], crc[1]]) {
+        return Err(HandError::InvalidArgument(
+            "not a valid sweephand state string: its checksum does not match (it is damaged, truncated, mistyped or not a state string)"
+                .into(),
+        ));
     }
     let version = bytes[0];
     if version == 0 || version > VERSION {
         return Err(HandError::InvalidArgument(format!(
             "the state string is version {version}; this sweephand reads versions 1 to {VERSION}"
         )));
-    }
-    let (body, crc) = bytes.split_at(bytes.len() - 2);
-    if checksum(body) != u16::from_be_bytes([crc[0], crc[1]]) {
-        return Err(HandError::InvalidArgument(
-            "the state string's checksum does not match: it is damaged, truncated or mistyped"
-                .into(),
-        ));
     }
     let mut r = Reader {
         data: &body[1..],

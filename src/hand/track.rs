@@ -221,9 +221,11 @@ pub fn from_xr_joints(data: &[f32]) -> Result<Tracked, HandError> {
     let stride = match data.len() {
         75 => 3,
         400 => 16,
-        n => return Err(HandError::InvalidArgument(format!(
+        n => {
+            return Err(HandError::InvalidArgument(format!(
             "WebXR hands have 25 joints: give 75 numbers (positions) or 400 (4×4 poses); got {n}"
-        ))),
+        )))
+        }
     };
     let mut out = [None; JOINT_COUNT];
     for j in JointId::ALL {

@@ -1,0 +1,79 @@
+// Arguments of the wrong kind get an Error that says so (never a wasm
+// trap), and the forms users naturally pass are accepted.
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { before, test } from 'node:test';
+
+let Hand;
+before(async () => {
+  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
+  await mod.default();
+  Hand = mod.Hand;
+});
+
+const WEBXR = new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url);
+
+test('a non-string name is an Error naming the argument, and the hand still works', () => {
+  const h = Hand.default({ resolution: 1000 });
+  for (const [call, why] of [
+    [() => h.setAngle(5, 0.5), /the DOF name must be a string, not number/],
+    [() => h.angle({}), /the DOF name must be a string, not object/],
+    [() => h.limits(undefined), /the DOF name must be a string, not undefined/],
+    [() => h.setPreset(42), /the preset name must be a string, not number/],
+    [() => h.setOption(1, true), /the option name must be a string/],
+    [() => h.getOption(null), /the option name must be a string, not null/],
+    [() => h.decodeState(12), /the state string must be a string/],
+  ]) {
+    assert.throws(call, (e) => e instanceof Error && !(e instanceof WebAssembly.RuntimeError) && why.test(e.message));
+  }
+  h.setPreset('fist');
+  h.update();
+  assert.ok(h.positions().every(Number.isFinite));
+  h.free();
+});
+
+test('Hand.default checks its options object', () => {
+  assert.throws(() => Hand.default('left'), /takes an options object/);
+  assert.throws(() => Hand.default({ sdie: 'left' }), /unknown option "sdie"/);
+  Hand.default(undefined).free();
+  Hand.default({}).free();
+});
+
+test('fromGlb takes an ArrayBuffer as well as a Uint8Array, and says so for a path', () => {
+  const bytes = readFileSync(WEBXR);
+  const buf = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  const a = Hand.fromGlb(buf);
+  const b = Hand.fromGlb(new Uint8Array(buf));
+  assert.equal(a.vertexCount, b.vertexCount);
+  assert.throws(() => Hand.fromGlb('hand.glb'), /not a path or URL/);
+  assert.throws(() => Hand.fromGlb(42), /takes the file's bytes/);
+  a.free();
+  b.free();
+});
+
+test("setFromLandmarks takes MediaPipe's own {x, y, z} objects", () => {
+  const src = Hand.default({ resolution: 1000 });
+  src.setPreset('victory');
+  src.update();
+  const j = src.jointPositions();
+  const MP = [0, 1, 2, 3, 4, 6, 7, 8, 9, 11, 12, 13, 14, 16, 17, 18, 19, 21, 22, 23, 24];
+  const objects = MP.map((k) => ({ x: j[3 * k], y: j[3 * k + 1], z: j[3 * k + 2] }));
+  const dst = Hand.default({ resolution: 1000 });
+  dst.setFromLandmarks(objects);
+  for (const d of src.dofNames()) assert.ok(Math.abs(src.angle(d) - dst.angle(d)) < 0.05, d);
+  assert.throws(() => dst.setFromLandmarks([{ x: 1 }]), /point 0 has no number y/);
+  src.free();
+  dst.free();
+});
+
+test('a skinned export of every preset reads back as a hand', () => {
+  const h = Hand.fromGlb(readFileSync(WEBXR));
+  for (const p of h.presetNames()) {
+    h.setPreset(p);
+    h.update();
+    const again = Hand.fromGlb(h.toGlb({ skinned: true }));
+    assert.equal(again.vertexCount, h.vertexCount, p);
+    again.free();
+  }
+  h.free();
+});
