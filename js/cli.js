@@ -26,6 +26,7 @@ Output:
   -o, --out FILE.glb     where to write (required)
   --skinned              also write the skeleton and skin weights
   -h, --help             this text
+  --version              the package's version
 
 Exit status: 0 done, 2 bad arguments, 1 anything else (e.g. a broken .glb).`;
 
@@ -34,9 +35,15 @@ class UsageError extends Error {}
 function parse(argv) {
   const o = { skinned: false };
   const takes = new Set(['--hand', '--side', '--resolution', '--preset', '--state', '--pose', '--out', '-o']);
+  // --name=value is --name value.
+  argv = argv.flatMap((a) => (/^--[a-z]+=/.test(a) ? [a.slice(0, a.indexOf('=')), a.slice(a.indexOf('=') + 1)] : [a]));
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
     if (a === '-h' || a === '--help') return { help: true };
+    if (a === '--version') return { version: true };
+    if (takes.has(a) && o[a === '-o' ? 'out' : a.slice(2)] !== undefined) {
+      throw new UsageError(`${a} is given twice`);
+    }
     if (a === '--skinned') { o.skinned = true; continue; }
     if (!takes.has(a)) throw new UsageError(`unknown argument ${JSON.stringify(a)}`);
     const v = argv[++i];
@@ -87,6 +94,11 @@ async function main(argv) {
   }
   if (o.help) {
     console.log(USAGE);
+    return 0;
+  }
+  if (o.version) {
+    const pkg = JSON.parse(readFileSync(new URL('./package.json', import.meta.url), 'utf8'));
+    console.log(pkg.version);
     return 0;
   }
   const angles = o.pose !== undefined ? (() => {

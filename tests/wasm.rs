@@ -129,8 +129,11 @@ fn contacts_objects_and_options_inside_wasm() {
         .chunks(9)
         .any(|k| (k[7] as u32, k[8] as u32) == (0, 1) || (k[7] as u32, k[8] as u32) == (1, 0));
     assert!(thumb_index, "no thumb–index contact at pinch");
-    assert_eq!(JsHand::part_name(5), "palm");
-    assert_eq!(JsHand::part_name(9), "object:3");
+    assert_eq!(JsHand::part_name(5.0).unwrap(), "palm");
+    assert_eq!(JsHand::part_name(9.0).unwrap(), "object:3");
+    for bad in [-1.0, 1.5, 6.0, f64::NAN] {
+        assert!(JsHand::part_name(bad).is_err(), "{bad}");
+    }
     let e = message(h.add_sphere(&[f32::NAN, 0.0, 0.0], 0.03).unwrap_err());
     assert!(e.contains("not a finite number"), "{e}");
     let id = h.add_sphere(&[0.0, 0.0, 0.0], 0.03).unwrap();

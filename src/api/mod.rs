@@ -542,9 +542,20 @@ impl JsHand {
 
     /// The name of a part code from `contacts()`: `thumb` … `little`,
     /// `palm`, or `object:<id>`.
+    /// Throws for a number that is no part's code.
     #[wasm_bindgen(js_name = partName)]
-    pub fn part_name(code: u32) -> String {
-        crate::hand::collide::Part::from_code(code).name()
+    pub fn part_name(code: f64) -> Result<String, JsError> {
+        let first_object = crate::hand::collide::OBJECT_CODE + 1;
+        let ok = code.fract() == 0.0
+            && (0.0..=f64::from(1u32 << 24)).contains(&code)
+            && (code < f64::from(crate::hand::collide::OBJECT_CODE)
+                || code >= f64::from(first_object));
+        if !ok {
+            return Err(JsError::new(&format!(
+                "{code} is not a part code: 0–4 are the digits, 5 the palm, {first_object} and up objects"
+            )));
+        }
+        Ok(crate::hand::collide::Part::from_code(code as u32).name())
     }
 
     /// Adds a ball (centre: 3 numbers, radius in metres, (0, 100]) the hand

@@ -22,6 +22,16 @@ after(() => rmSync(dir, { recursive: true, force: true }));
 
 const run = (...args) => spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8' });
 
+test('--version prints the version; --name=value works like --name value', () => {
+  const r = run('--version');
+  assert.equal(r.status, 0);
+  assert.match(r.stdout, /^\d+\.\d+\.\d+/);
+  const out = join(dir, 'eq.glb');
+  const q = run('--preset=fist', `--out=${out}`);
+  assert.equal(q.status, 0, q.stderr);
+  assert.ok(existsSync(out));
+});
+
 test('--help documents every option and exits 0', () => {
   const r = run('--help');
   assert.equal(r.status, 0);
@@ -44,6 +54,7 @@ test('bad arguments give a clear message and exit status 2', () => {
     [['--pose', join(dir, 'missing.json'), '-o', out], /no such file/],
     [['--pose', join(dir, 'bad.json'), '-o', out], /index.mcp.flex must be a finite number/],
     [['--hand', join(dir, 'missing.glb'), '-o', out], /missing.glb/],
+    [['--preset', 'fist', '--preset', 'ok', '-o', out], /--preset is given twice/],
   ]) {
     const r = run(...args);
     assert.equal(r.status, 2, `${args.join(' ')}: status ${r.status}, ${r.stderr}`);
