@@ -321,10 +321,14 @@ test('resolveCollisions and foldAtJoints change the fist', { timeout: 60_000 }, 
 test('part codes name the parts', async () => {
   const names = await page.evaluate(() => {
     const H = window.__sweephand.hand.constructor;
-    return [0, 1, 2, 3, 4, 5, 6].map((c) => H.partName(c));
+    let refused = '';
+    try { H.partName(6); } catch (e) { refused = e.message; }
+    return { names: [0, 1, 2, 3, 4, 5, 7].map((c) => H.partName(c)), refused };
   });
-  assert.deepEqual(names.slice(0, 6), ['thumb', 'index', 'middle', 'ring', 'little', 'palm']);
-  assert.equal(names[PALM], 'palm');
-  assert.equal(names[OBJECT], 'object:0');
+  assert.deepEqual(names.names.slice(0, 6), ['thumb', 'index', 'middle', 'ring', 'little', 'palm']);
+  assert.equal(names.names[PALM], 'palm');
+  // Object ids start at 1: code 6 is no part.
+  assert.equal(names.names[6], 'object:1');
+  assert.match(names.refused, /not a part code/);
   assert.deepEqual(problems, []);
 });
