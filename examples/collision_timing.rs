@@ -3,10 +3,9 @@
 //! and while grasping a ball. Run:
 //! `cargo run --release --example collision_timing [default|webxr]`.
 //! (The benchmark suite proper is `cargo bench`; this is for profiling.)
+#[path = "../tests/common/hands.rs"]
+mod hands;
 use std::time::Instant;
-
-use sweephand::hand::collide::Shape;
-use sweephand::hand::{Hand, Side};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -25,18 +24,7 @@ fn time(runs: usize, mut f: impl FnMut()) -> f64 {
 
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "default".into());
-    let mut h = if which == "webxr" {
-        Hand::from_glb(
-            &std::fs::read(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../shared/hands/webxr-generic-hand-right.glb"
-            ))
-            .unwrap(),
-        )
-        .unwrap()
-    } else {
-        Hand::default_hand(Side::Right, 7500).unwrap()
-    };
+    let mut h = hands::load(&which);
     println!(
         "{which}: {} vertices, {} spheres, {} palm planes",
         h.vertex_count(),
@@ -46,19 +34,7 @@ fn main() {
     for pose in ["flat", "pinch", "fist", "ball"] {
         let mut ball = None;
         if pose == "ball" {
-            h.set_preset("flat").unwrap();
-            h.update();
-            let (p, n) = h
-                .palm()
-                .point_normal(&h.palm().surface().basis_at(0.55, 0.5));
-            let id = h
-                .add_object(Shape::Sphere {
-                    center: p + n * 0.039,
-                    radius: 0.035,
-                })
-                .unwrap();
-            h.grasp(id).unwrap();
-            ball = Some(id);
+            ball = Some(hands::hold_ball(&mut h));
         } else {
             h.set_preset(pose).unwrap();
         }
@@ -66,22 +42,24 @@ fn main() {
         let runs = 1000;
         let all = time(runs, || h.update());
         h.set_option("resolveCollisions", 0.0).unwrap();
-        let no_response = time(runs, || h.update());
         h.set_option("foldAtJoints", 0.0).unwrap();
         let neither = time(runs, || h.update());
         h.set_option("resolveCollisions", 1.0).unwrap();
         h.set_option("foldAtJoints", 1.0).unwrap();
-        // Detection alone, on a copy of the collision model.
+        // Each stage alone, on copies, from the skin as the update left it.
         h.update();
-        let mut c = h.collisions().clone();
         let (angles, sweeps, palm) = (*h.angles(), h.sweeps().clone(), h.palm().clone());
-        let detect = time(runs, || c.detect(&angles, &sweeps, &palm, true));
+        let mut folding = h.folding().clone();
         let mut pos = h.deformed().to_vec();
+        let fold = time(runs, || {
+            folding.apply(h.rig(), h.bone_frames(), &sweeps, &mut pos)
+        });
+        let mut c = h.collisions().clone();
+        let detect = time(runs, || c.detect(&angles, &sweeps, &palm, true));
         let respond = time(runs, || c.respond(&mut pos));
         println!(
-            "{pose:>6}: update {all:.0} µs (no response {no_response:.0}, no folding or response {neither:.0}); \
-             folding {:.0} µs, detection {detect:.0} µs, response {respond:.0} µs; {} contacts",
-            no_response - neither,
+            "{pose:>6}: update {all:.0} µs (with folding and response off {neither:.0}); \
+             folding {fold:.0} µs, detection {detect:.0} µs, response {respond:.0} µs; {} contacts",
             h.contacts().len()
         );
         if let Some(id) = ball {

@@ -1,21 +1,12 @@
 //! Prints the contacts per preset.
 //! Run: `cargo run --release --example contacts [default|webxr]`.
-use sweephand::hand::{Hand, Side};
+#[path = "../tests/common/hands.rs"]
+mod hands;
+use sweephand::hand::Hand;
 
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "default".into());
-    let mut h = if which == "webxr" {
-        Hand::from_glb(
-            &std::fs::read(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../shared/hands/webxr-generic-hand-right.glb"
-            ))
-            .expect("WebXR hand"),
-        )
-        .unwrap()
-    } else {
-        Hand::default_hand(Side::Right, 7500).unwrap()
-    };
+    let mut h = hands::load(&which);
     println!("{} spheres", h.collisions().spheres().len());
     for preset in Hand::preset_names() {
         h.set_preset(preset).unwrap();

@@ -2,28 +2,14 @@
 //! triangle–triangle test, `tests/common/intersect.rs`) per pose, with
 //! folding and collision response off and on, and breaks them down by part.
 //! Run: `cargo run --release --example intersections [default|webxr]`.
+#[path = "../tests/common/hands.rs"]
+mod hands;
 #[path = "../tests/common/intersect.rs"]
 mod intersect;
 
 use std::collections::BTreeMap;
 
-use sweephand::hand::collide::Shape;
-use sweephand::hand::{Hand, Side};
-
-fn load(which: &str) -> Hand {
-    if which == "webxr" {
-        Hand::from_glb(
-            &std::fs::read(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../shared/hands/webxr-generic-hand-right.glb"
-            ))
-            .expect("WebXR hand"),
-        )
-        .unwrap()
-    } else {
-        Hand::default_hand(Side::Right, 7500).unwrap()
-    }
-}
+use sweephand::hand::Hand;
 
 fn part(h: &Hand, v: u32) -> String {
     let d = h.bindings().primary[v as usize];
@@ -41,31 +27,14 @@ fn part(h: &Hand, v: u32) -> String {
     }
 }
 
-/// A ball of 35 mm radius resting on the palm, grasped.
-fn hold_ball(h: &mut Hand) -> u32 {
-    h.set_preset("flat").unwrap();
-    h.update();
-    let basis = h.palm().surface().basis_at(0.55, 0.5);
-    let (p, n) = h.palm().point_normal(&basis);
-    let radius = 0.035;
-    let id = h
-        .add_object(Shape::Sphere {
-            center: p + n * (radius + 0.004),
-            radius,
-        })
-        .unwrap();
-    h.grasp(id).unwrap();
-    id
-}
-
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "default".into());
-    let mut h = load(&which);
+    let mut h = hands::load(&which);
     let canon = intersect::weld(&h.rest_mesh().positions);
     for pose in ["fist", "pinch", "ok", "victory", "ball"] {
         let mut ball = None;
         if pose == "ball" {
-            ball = Some(hold_ball(&mut h));
+            ball = Some(hands::hold_ball(&mut h));
         } else {
             h.set_preset(pose).unwrap();
         }

@@ -1,10 +1,12 @@
 //! Counts skin folds per preset: triangles whose normal is more than 90°
 //! from a neighbour's when the two were within 45° at rest.
 //! Run: `cargo run --release --example skin_folds [default|webxr]`.
+#[path = "../tests/common/hands.rs"]
+mod hands;
 use std::collections::HashMap;
 
 use glam::Vec3;
-use sweephand::hand::{Hand, Side};
+use sweephand::hand::Hand;
 
 fn face_normals(p: &[Vec3], idx: &[u32]) -> Vec<Vec3> {
     idx.chunks(3)
@@ -18,18 +20,7 @@ fn face_normals(p: &[Vec3], idx: &[u32]) -> Vec<Vec3> {
 
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "default".into());
-    let mut h = if which == "webxr" {
-        Hand::from_glb(
-            &std::fs::read(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../shared/hands/webxr-generic-hand-right.glb"
-            ))
-            .expect("WebXR hand"),
-        )
-        .unwrap()
-    } else {
-        Hand::default_hand(Side::Right, 7500).unwrap()
-    };
+    let mut h = hands::load(&which);
     let n0 = face_normals(&h.rest_mesh().positions, h.indices());
     let mut edges: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
     for (f, t) in h.indices().chunks(3).enumerate() {

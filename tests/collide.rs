@@ -2,8 +2,12 @@
 //! and the WebXR hand, checked against an independent exact count of
 //! intersecting skin triangles (`common/intersect.rs`).
 
+#[path = "common/hands.rs"]
+mod hands;
 #[path = "common/intersect.rs"]
 mod intersect;
+
+use hands::hold_ball;
 
 use std::collections::HashMap;
 
@@ -11,15 +15,10 @@ use glam::Vec3;
 use sweephand::hand::collide::{Part, Shape};
 use sweephand::hand::{Digit, Hand, HandError, Side};
 
-const WEBXR: &[u8] = include_bytes!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/hands/webxr-generic-hand-right.glb"
-));
-
 fn hands() -> Vec<(&'static str, Hand)> {
     vec![
         ("default", Hand::default_hand(Side::Right, 7500).unwrap()),
-        ("webxr", Hand::from_glb(WEBXR).unwrap()),
+        ("webxr", hands::webxr()),
     ]
 }
 
@@ -33,23 +32,6 @@ fn set(h: &mut Hand, fold: bool, resolve: bool) {
 fn intersections(h: &Hand) -> usize {
     let canon = intersect::weld(&h.rest_mesh().positions);
     intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len()
-}
-
-/// A 35 mm ball resting on the palm, grasped. Returns its id.
-fn hold_ball(h: &mut Hand) -> u32 {
-    h.set_preset("flat").unwrap();
-    h.update();
-    let basis = h.palm().surface().basis_at(0.55, 0.5);
-    let (p, n) = h.palm().point_normal(&basis);
-    let radius = 0.035;
-    let id = h
-        .add_object(Shape::Sphere {
-            center: p + n * (radius + 0.004),
-            radius,
-        })
-        .unwrap();
-    h.grasp(id).unwrap();
-    id
 }
 
 fn touching(h: &Hand, a: Part, b: Part) -> bool {

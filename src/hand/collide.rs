@@ -40,7 +40,7 @@ use glam::{Vec2, Vec3};
 use super::binding::Bindings;
 use super::dof::{self, Axis, Joint, Pose};
 use super::error::HandError;
-use super::fold::{soft_floor, GAP, SOFT};
+use super::fold::soft_push;
 use super::palm::Palm;
 use super::skeleton::Digit;
 use super::sweep::{Sweep, SweepTable, SAMPLES};
@@ -341,18 +341,6 @@ impl Accum {
         self.normal += normal * w;
         self.strength = self.strength.max(s);
     }
-}
-
-/// The error for an object id that is not there.
-pub(crate) fn no_object(id: u32, known: &[String]) -> HandError {
-    HandError::InvalidArgument(if known.is_empty() {
-        format!("no object has id {id}: there are no objects")
-    } else {
-        format!(
-            "no object has id {id}; the objects are {}",
-            known.join(", ")
-        )
-    })
 }
 
 fn smoothstep(x: f32) -> f32 {
@@ -810,12 +798,32 @@ impl Collisions {
         Ok(id)
     }
 
-    fn object_mut(&mut self, id: u32) -> Result<&mut Object, HandError> {
-        let known: Vec<String> = self.objects.iter().map(|o| o.id.to_string()).collect();
+    /// The object with this id.
+    pub fn object(&self, id: u32) -> Result<&Object, HandError> {
         self.objects
-            .iter_mut()
+            .iter()
             .find(|o| o.id == id)
-            .ok_or_else(|| no_object(id, &known))
+            .ok_or_else(|| self.no_object(id))
+    }
+
+    fn object_mut(&mut self, id: u32) -> Result<&mut Object, HandError> {
+        match self.objects.iter().position(|o| o.id == id) {
+            Some(k) => Ok(&mut self.objects[k]),
+            None => Err(self.no_object(id)),
+        }
+    }
+
+    /// The error for an id that is not there, listing those that are.
+    fn no_object(&self, id: u32) -> HandError {
+        let known: Vec<String> = self.objects.iter().map(|o| o.id.to_string()).collect();
+        HandError::InvalidArgument(if known.is_empty() {
+            format!("no object has id {id}: there are no objects")
+        } else {
+            format!(
+                "no object has id {id}; the objects are {}",
+                known.join(", ")
+            )
+        })
     }
 
     /// Replaces an object's shape (keeping its id).
@@ -1069,30 +1077,27 @@ impl Collisions {
                 // The primitive's skin belongs on the side `n` points away from.
                 for &v in list {
                     let p = &mut positions[v as usize];
-                    let pen = GAP + (*p - point).dot(n);
-                    if pen <= -SOFT {
+                    // Its side is the one `n` points away from.
+                    let push = soft_push(-(*p - point).dot(n));
+                    if push <= 0.0 {
                         continue;
                     }
                     let fade = 1.0 - smoothstep(((*p - point).length() - reach) / reach);
-                    if fade <= 0.0 {
-                        continue;
+                    if fade > 0.0 {
+                        *p -= n * (push * fade * a.strength);
+                        moved += 1;
                     }
-                    let push = soft_floor(pen, SOFT) - pen;
-                    *p += n * (push * fade * a.strength);
-                    moved += 1;
                 }
             }
         }
         for obj in &self.objects {
             for p in positions.iter_mut() {
                 let (dist, n) = obj.shape.distance(*p);
-                let pen = GAP - dist;
-                if pen <= -SOFT {
-                    continue;
+                let push = soft_push(dist);
+                if push > 0.0 {
+                    *p += n * push;
+                    moved += 1;
                 }
-                let push = soft_floor(pen, SOFT) - pen;
-                *p -= n * push;
-                moved += 1;
             }
         }
         self.moved = moved;

@@ -534,14 +534,7 @@ impl Hand {
         side: Option<Side>,
     ) -> Result<(), HandError> {
         let tracked = super::track::from_landmarks(points)?;
-        self.angles = super::track::fit(
-            &self.rig,
-            &self.limits,
-            &tracked,
-            side.unwrap_or(self.rig.side),
-            &self.angles,
-        )?;
-        Ok(())
+        self.fit_tracked(&tracked, side)
     }
 
     /// Fits the DOFs to the 25 WebXR joints: 75 numbers (positions) or 400
@@ -552,10 +545,18 @@ impl Hand {
         side: Option<Side>,
     ) -> Result<(), HandError> {
         let tracked = super::track::from_xr_joints(data)?;
+        self.fit_tracked(&tracked, side)
+    }
+
+    fn fit_tracked(
+        &mut self,
+        tracked: &super::track::Tracked,
+        side: Option<Side>,
+    ) -> Result<(), HandError> {
         self.angles = super::track::fit(
             &self.rig,
             &self.limits,
-            &tracked,
+            tracked,
             side.unwrap_or(self.rig.side),
             &self.angles,
         )?;

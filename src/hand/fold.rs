@@ -55,6 +55,21 @@ pub fn soft_floor(p: f32, soft: f32) -> f32 {
     }
 }
 
+/// How far to move a point out along a surface's normal when it lies
+/// `height` outside the surface (negative: inside), so that it ends at
+/// least [`GAP`] outside, softly (see [`soft_floor`]); 0 when it is clear
+/// by more than [`SOFT`]. Folding and the collision response both use it.
+#[inline]
+#[must_use]
+pub fn soft_push(height: f32) -> f32 {
+    let pen = GAP - height;
+    if pen <= -SOFT {
+        0.0
+    } else {
+        pen - soft_floor(pen, SOFT)
+    }
+}
+
 fn smoothstep(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
     x * x * (3.0 - 2.0 * x)
@@ -210,14 +225,12 @@ impl Folding {
             let (o, n) = Folding::plane(j, sweeps);
             for fv in &self.items[j.start as usize..j.end as usize] {
                 let p = &mut positions[fv.vertex as usize];
-                // How far past its floor (GAP on its own side) it is.
-                let pen = GAP - fv.side * (*p - o).dot(n);
-                if pen <= -SOFT {
-                    continue;
+                // Its own side of the plane is outside.
+                let push = soft_push(fv.side * (*p - o).dot(n));
+                if push > 0.0 {
+                    *p += n * (fv.side * push * strength * fv.weight);
+                    moved += 1;
                 }
-                let push = soft_floor(pen, SOFT) - pen;
-                *p -= n * (fv.side * push * strength * fv.weight);
-                moved += 1;
             }
         }
         self.moved = moved;

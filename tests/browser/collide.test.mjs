@@ -4,17 +4,9 @@
 //
 //   node --test tests/browser/collide.test.mjs      (after `npm run build`)
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync } from 'node:fs';
-import { dirname, join } from 'node:path';
+import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
-
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const DOCS = join(ROOT, 'docs');
-const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
-const ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
+import { DOCS, openPage } from './harness.mjs';
 
 // Camera offsets from the page's home view: [yaw, pitch, zoom].
 const FIST_VIEW = [0.4, 0.55, 0.55]; // from above the thumb: it crosses under the index
@@ -24,30 +16,18 @@ const THUMB = 0;
 const PALM = 5;
 const OBJECT = 6;
 
-let server;
-let browser;
+let session;
 let page;
-const problems = [];
+let problems;
 
 before(async () => {
-  assert.ok(existsSync(join(ROOT, 'pkg', 'index.js')), 'pkg/ is not built: run `npm run build` first');
-  assert.ok(existsSync(CHROMIUM), `${CHROMIUM} is missing: run \`node scripts/setup.mjs --chromium\``);
-  mkdirSync(DOCS, { recursive: true });
-  server = await startServer({ port: 0 });
-  browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
-  page = await browser.newPage({ viewport: { width: 900, height: 750 }, deviceScaleFactor: 1 });
-  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  page.on('console', (msg) => {
-    if (msg.type() === 'error') problems.push(`console.error: ${msg.text()}`);
-  });
-  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
-  await page.goto(server.url);
+  session = await openPage('', { width: 900, height: 750 });
+  ({ page, problems } = session);
   await page.waitForFunction(() => window.__sweephand?.ready, null, { timeout: 30_000 });
 });
 
 after(async () => {
-  await browser?.close();
-  await server?.close();
+  await session?.close();
 });
 
 const frames = () => page.evaluate(() => window.__sweephand.frames);

@@ -2,40 +2,22 @@
 // flat and fist, sweeps alone vs the palm surface, and sketched palm lines,
 // seen from the palm side. Also checks that the surface changes the pixels.
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync } from 'node:fs';
-import { dirname, join } from 'node:path';
+import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { DOCS, openPage } from './harness.mjs';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const DOCS = join(ROOT, 'docs');
-const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
-const ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
-
-let server;
-let browser;
+let session;
 let page;
-const problems = [];
+let problems;
 
 before(async () => {
-  assert.ok(existsSync(join(ROOT, 'pkg', 'index.js')), 'pkg/ is not built: run `npm run build` first');
-  mkdirSync(DOCS, { recursive: true });
-  server = await startServer({ port: 0 });
-  browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
-  page = await browser.newPage({ viewport: { width: 800, height: 700 }, deviceScaleFactor: 1 });
-  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  page.on('console', (msg) => {
-    if (msg.type() === 'error') problems.push(`console.error: ${msg.text()}`);
-  });
-  await page.goto(server.url);
+  session = await openPage('', { width: 800, height: 700 });
+  ({ page, problems } = session);
   await page.waitForFunction(() => window.__sweephand?.ready, null, { timeout: 30_000 });
 });
 
 after(async () => {
-  await browser?.close();
-  await server?.close();
+  await session?.close();
 });
 
 /** Poses the page's hand and looks at its palm from below the fingers. */

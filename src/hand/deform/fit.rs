@@ -37,18 +37,60 @@ fn flex_dofs(d: Digit) -> Vec<usize> {
         .collect()
 }
 
-/// The thumb's CMC (all three axes), MCP and IP flexion.
+/// The thumb DOFs the fits move, in the order of the degree tables below:
+/// CMC flexion, abduction and twist, MCP and IP flexion.
+const THUMB_AXES: [(Joint, Axis); 5] = [
+    (Joint::Cmc, Axis::Flex),
+    (Joint::Cmc, Axis::Abd),
+    (Joint::Cmc, Axis::Twist),
+    (Joint::Mcp, Axis::Flex),
+    (Joint::Ip, Axis::Flex),
+];
+
 fn thumb_dofs() -> Vec<usize> {
-    let mut dofs: Vec<usize> = [Joint::Cmc, Joint::Mcp, Joint::Ip]
+    THUMB_AXES
         .iter()
-        .filter_map(|&j| dof::find(Digit::Thumb, j, Axis::Flex))
-        .collect();
-    dofs.extend(dof::find(Digit::Thumb, Joint::Cmc, Axis::Abd));
-    dofs.extend(dof::find(Digit::Thumb, Joint::Cmc, Axis::Twist));
-    dofs
+        .filter_map(|&(j, a)| dof::find(Digit::Thumb, j, a))
+        .collect()
+}
+
+/// The smallest `s` in `[0, 1]` (to 2⁻¹² of it) at which `presses` turns
+/// true, for a `presses` that is false at 0 and true at 1.
+fn first_press(mut presses: impl FnMut(f32) -> bool) -> f32 {
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    for _ in 0..STEPS {
+        let mid = 0.5 * (lo + hi);
+        if presses(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
 }
 
 impl Hand {
+    /// `base` with the thumb's [`THUMB_AXES`] set to `degrees` (clamped).
+    fn thumb_pose(&self, base: &Pose, degrees: [f32; 5]) -> Pose {
+        let mut p = *base;
+        for (&(j, a), deg) in THUMB_AXES.iter().zip(degrees) {
+            if let Some(i) = dof::find(Digit::Thumb, j, a) {
+                let (lo, hi) = self.limits[i];
+                p[i] = deg.to_radians().clamp(lo, hi);
+            }
+        }
+        p
+    }
+
+    /// Poses the skeleton and the sweeps only (no skin): enough for the
+    /// collision spheres.
+    fn pose_sweeps(&mut self, pose: &Pose) {
+        self.rig.pose(pose, &mut self.frames, &mut self.joints);
+        for s in &mut self.sweeps {
+            s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
+        }
+    }
+
     /// How deep `digit`'s distal phalanx (its tip) presses into the palm
     /// in the last update (see
     /// [`crate::hand::collide::Collisions::palm_press`]).
@@ -75,9 +117,11 @@ impl Hand {
     fn bisect(&mut self, base: &Pose, curls: &[Curl]) -> Pose {
         let mut lo: Vec<f32> = curls.iter().map(|c| c.lo).collect();
         let mut hi: Vec<f32> = curls.iter().map(|c| c.hi).collect();
-        // A finger that never reaches the palm closes as far as it can.
-        let pose = self.scaled(base, curls, &hi);
-        self.angles = pose;
+        // A finger that does not reach the palm fully closed closes as far
+        // as it can (its depth need not grow steadily as it closes: a tip
+        // can slide past a plane's disc, so the bisection alone would not
+        // tell).
+        self.angles = self.scaled(base, curls, &hi);
         self.update();
         let reaches: Vec<bool> = curls
             .iter()
@@ -95,13 +139,12 @@ impl Hand {
                 }
             }
         }
-        let s: Vec<f32> = reaches
-            .iter()
-            .zip(&hi)
-            .zip(curls)
-            .map(|((&r, &h), c)| if r { h } else { c.hi })
-            .collect();
-        self.scaled(base, curls, &s)
+        for ((h, c), reached) in hi.iter_mut().zip(curls).zip(reaches) {
+            if !reached {
+                *h = c.hi;
+            }
+        }
+        self.scaled(base, curls, &hi)
     }
 
     /// Coordinate descent on `dofs` from `base`, minimising `gap(hand)²`
@@ -109,10 +152,7 @@ impl Hand {
     /// a millimetre of gap weighs as much as 10° of drift.
     fn descend(&mut self, base: &Pose, dofs: &[usize], gap: &dyn Fn(&Hand) -> f32) -> Pose {
         let cost = |h: &mut Hand, pose: &Pose| {
-            h.rig.pose(pose, &mut h.frames, &mut h.joints);
-            for s in &mut h.sweeps {
-                s.update(&h.rig, &h.frames, &h.joints, &mut h.keys);
-            }
+            h.pose_sweeps(pose);
             let drift: f32 = dofs
                 .iter()
                 .map(|&i| (pose[i] - base[i]).to_degrees().powi(2))
@@ -177,19 +217,9 @@ impl Hand {
             [-45.0, 20.0, 10.0, 0.0, 0.0],
             [-60.0, 5.0, 0.0, 0.0, 0.0],
         ];
-        let axes: [(Joint, Axis); 5] = [
-            (Joint::Cmc, Axis::Flex),
-            (Joint::Cmc, Axis::Abd),
-            (Joint::Cmc, Axis::Twist),
-            (Joint::Mcp, Axis::Flex),
-            (Joint::Ip, Axis::Flex),
-        ];
         let fingers = Digit::FINGERS;
         let depth = |h: &mut Hand, pose: &Pose| {
-            h.rig.pose(pose, &mut h.frames, &mut h.joints);
-            for s in &mut h.sweeps {
-                s.update(&h.rig, &h.frames, &h.joints, &mut h.keys);
-            }
+            h.pose_sweeps(pose);
             h.collisions
                 .depth_between(Digit::Thumb, &fingers, &h.sweeps)
                 .max(h.collisions.depth_in_rest_palm(Digit::Thumb, &h.sweeps))
@@ -198,13 +228,7 @@ impl Hand {
             return *base;
         }
         for open in OPEN {
-            let mut from = *base;
-            for ((j, a), deg) in axes.iter().zip(open) {
-                if let Some(i) = dof::find(Digit::Thumb, *j, *a) {
-                    let (lo, hi) = self.limits[i];
-                    from[i] = deg.to_radians().clamp(lo, hi);
-                }
-            }
+            let from = self.thumb_pose(base, open);
             let at = |s: f32| -> Pose {
                 let mut p = *base;
                 for i in thumb_dofs() {
@@ -215,16 +239,7 @@ impl Hand {
             if depth(self, &at(0.0)) >= PRESS {
                 continue;
             }
-            let (mut lo, mut hi) = (0.0f32, 1.0f32);
-            for _ in 0..STEPS {
-                let mid = 0.5 * (lo + hi);
-                if depth(self, &at(mid)) >= PRESS {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return at(hi);
+            return at(first_press(|s| depth(self, &at(s)) >= PRESS));
         }
         *base
     }
@@ -235,26 +250,11 @@ impl Hand {
     /// presses [`PRESS`] into the object. A digit that never reaches it
     /// ends fully closed. Other angles are kept. Returns the pose.
     pub(super) fn grasp_pose(&self, id: u32) -> Result<Pose, crate::hand::HandError> {
-        let shape = self
-            .collisions
-            .objects()
-            .iter()
-            .find(|o| o.id == id)
-            .map(|o| o.shape)
-            .ok_or_else(|| {
-                let known: Vec<String> = self
-                    .collisions
-                    .objects()
-                    .iter()
-                    .map(|o| o.id.to_string())
-                    .collect();
-                crate::hand::collide::no_object(id, &known)
-            })?;
+        let shape = self.collisions.object(id)?.shape;
         let mut w = self.clone();
         let base = self.angles;
         let depth = |h: &mut Hand, pose: &Pose, d: Digit| {
-            h.rig.pose(pose, &mut h.frames, &mut h.joints);
-            h.sweeps[d.index()].update(&h.rig, &h.frames, &h.joints, &mut h.keys);
+            h.pose_sweeps(pose);
             h.collisions
                 .digit_spheres(d)
                 .map(|i| {
@@ -266,26 +266,11 @@ impl Hand {
         let mut pose = base;
         for d in Digit::ALL {
             // The digit's path: s = 0 open, s = 1 fully closed.
-            let mut open = pose;
-            let mut closed = pose;
+            let (mut open, mut closed) = (pose, pose);
             let dofs = if d == Digit::Thumb {
-                let targets = [
-                    (Joint::Cmc, Axis::Flex, -10.0, 5.0),
-                    (Joint::Cmc, Axis::Abd, 45.0, 40.0),
-                    (Joint::Cmc, Axis::Twist, 10.0, 45.0),
-                    (Joint::Mcp, Axis::Flex, 0.0, 50.0),
-                    (Joint::Ip, Axis::Flex, 0.0, 70.0),
-                ];
-                let mut dofs = Vec::new();
-                for (j, a, from, to) in targets {
-                    if let Some(i) = dof::find(d, j, a) {
-                        let (lo, hi) = self.limits[i];
-                        open[i] = f32::to_radians(from).clamp(lo, hi);
-                        closed[i] = f32::to_radians(to).clamp(lo, hi);
-                        dofs.push(i);
-                    }
-                }
-                dofs
+                open = self.thumb_pose(&pose, [-10.0, 45.0, 10.0, 0.0, 0.0]);
+                closed = self.thumb_pose(&pose, [5.0, 40.0, 45.0, 50.0, 70.0]);
+                thumb_dofs()
             } else {
                 let dofs = flex_dofs(d);
                 for &i in &dofs {
@@ -302,24 +287,14 @@ impl Hand {
                 }
                 p
             };
-            if depth(&mut w, &at(0.0), d) >= PRESS {
-                pose = at(0.0);
-                continue;
-            }
-            let (mut lo, mut hi) = (0.0f32, 1.0f32);
-            if depth(&mut w, &at(1.0), d) < PRESS {
-                pose = at(1.0);
-                continue;
-            }
-            for _ in 0..STEPS {
-                let mid = 0.5 * (lo + hi);
-                if depth(&mut w, &at(mid), d) >= PRESS {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            pose = at(hi);
+            let s = if depth(&mut w, &at(0.0), d) >= PRESS {
+                0.0
+            } else if depth(&mut w, &at(1.0), d) < PRESS {
+                1.0
+            } else {
+                first_press(|s| depth(&mut w, &at(s), d) >= PRESS)
+            };
+            pose = at(s);
         }
         Ok(pose)
     }

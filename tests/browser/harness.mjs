@@ -1,0 +1,40 @@
+// What the browser tests share: headless Debian Chromium with SwiftShader,
+// the dev server, and a page that records every error it shows. Not a test
+// file itself (node --test picks only *.test.mjs here).
+import assert from 'node:assert/strict';
+import { existsSync, mkdirSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+export const DOCS = join(ROOT, 'docs');
+export const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
+export const CHROMIUM_ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
+
+/**
+ * Serves the repository, opens `path` in a fresh headless Chromium page of
+ * `viewport`, and collects page errors, console errors and failed requests
+ * into `problems`. `close()` ends it all.
+ */
+export async function openPage(path, viewport) {
+  assert.ok(existsSync(join(ROOT, 'pkg', 'index.js')), 'pkg/ is not built: run `npm run build` first');
+  assert.ok(existsSync(CHROMIUM), `${CHROMIUM} is missing: run \`node scripts/setup.mjs --chromium\``);
+  mkdirSync(DOCS, { recursive: true });
+  const server = await startServer({ port: 0 });
+  const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
+  const page = await browser.newPage({ viewport, deviceScaleFactor: 1 });
+  const problems = [];
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') problems.push(`console.error: ${msg.text()}`);
+  });
+  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
+  await page.goto(`${server.url}${path}`);
+  const close = async () => {
+    await browser.close();
+    await server.close();
+  };
+  return { server, browser, page, problems, close };
+}
