@@ -7,6 +7,9 @@
 //! never does); after that its buffer is detached and its length reads 0, so
 //! take fresh views after creating hands.
 
+use std::cell::{Cell, Ref, RefCell, RefMut};
+use std::rc::{Rc, Weak};
+
 use js_sys::{Array, Float32Array, Reflect, Uint32Array, WebAssembly};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -256,7 +259,91 @@ fn string_array<'a>(names: impl Iterator<Item = &'a str>) -> Array {
 /// Call `free()` when done: the hand owns wasm memory.
 #[wasm_bindgen(js_name = Hand)]
 pub struct JsHand {
-    inner: Hand,
+    shared: Rc<SharedHand>,
+}
+
+/// A hand as JS objects hold it: a `Hand` JS object and any `Viewer`
+/// showing it share one, so a viewer sees every change made through the
+/// hand (and redraws), and freeing one JS object leaves the others working.
+pub(crate) struct SharedHand {
+    hand: RefCell<Hand>,
+    /// Bumped by every call that may change the hand.
+    revision: Cell<u64>,
+    /// Called after every such bump (viewers schedule a frame).
+    watchers: RefCell<Vec<Weak<dyn Fn()>>>,
+}
+
+impl SharedHand {
+    pub(crate) fn new(hand: Hand) -> Rc<SharedHand> {
+        Rc::new(SharedHand {
+            hand: RefCell::new(hand),
+            revision: Cell::new(0),
+            watchers: RefCell::new(Vec::new()),
+        })
+    }
+
+    /// The hand, for reading. Panics if it is being changed: no caller
+    /// holds a borrow while calling out to JavaScript, so none is.
+    pub(crate) fn get(&self) -> Ref<'_, Hand> {
+        self.hand.borrow()
+    }
+
+    /// The hand, for changing, without telling the watchers (a viewer's
+    /// own per-frame `update()`).
+    pub(crate) fn get_mut_quiet(&self) -> RefMut<'_, Hand> {
+        self.hand.borrow_mut()
+    }
+
+    /// The hand, for changing; the watchers hear of it.
+    pub(crate) fn get_mut(&self) -> RefMut<'_, Hand> {
+        self.touch();
+        self.hand.borrow_mut()
+    }
+
+    pub(crate) fn revision(&self) -> u64 {
+        self.revision.get()
+    }
+
+    /// Marks the hand changed and wakes the watchers.
+    pub(crate) fn touch(&self) {
+        self.revision.set(self.revision.get() + 1);
+        let watchers: Vec<Rc<dyn Fn()>> = {
+            let mut w = self.watchers.borrow_mut();
+            w.retain(|f| f.strong_count() > 0);
+            w.iter().filter_map(Weak::upgrade).collect()
+        };
+        for f in watchers {
+            f();
+        }
+    }
+
+    pub(crate) fn watch(&self, f: &Rc<dyn Fn()>) {
+        self.watchers.borrow_mut().push(Rc::downgrade(f));
+    }
+}
+
+impl JsHand {
+    fn new(hand: Hand) -> JsHand {
+        JsHand {
+            shared: SharedHand::new(hand),
+        }
+    }
+
+    pub(crate) fn from_shared(shared: Rc<SharedHand>) -> JsHand {
+        JsHand { shared }
+    }
+
+    pub(crate) fn shared(&self) -> &Rc<SharedHand> {
+        &self.shared
+    }
+
+    fn hand(&self) -> Ref<'_, Hand> {
+        self.shared.get()
+    }
+
+    fn hand_mut(&mut self) -> RefMut<'_, Hand> {
+        self.shared.get_mut()
+    }
 }
 
 #[wasm_bindgen(js_class = Hand)]
@@ -310,7 +397,7 @@ impl JsHand {
             }
         }
         Hand::default_hand(side, resolution)
-            .map(|inner| JsHand { inner })
+            .map(JsHand::new)
             .map_err(js_err)
     }
 
@@ -356,44 +443,44 @@ impl JsHand {
             ));
         };
         Hand::from_glb(&data)
-            .map(|inner| JsHand { inner })
+            .map(JsHand::new)
             .map_err(js_err)
     }
 
     /// `'left'` or `'right'`.
     #[wasm_bindgen(getter)]
     pub fn side(&self) -> String {
-        self.inner.side().name().to_string()
+        self.hand().side().name().to_string()
     }
 
     /// Number of vertices.
     #[wasm_bindgen(getter, js_name = vertexCount)]
     pub fn vertex_count(&self) -> usize {
-        self.inner.vertex_count()
+        self.hand().vertex_count()
     }
 
     /// Number of triangles.
     #[wasm_bindgen(getter, js_name = triangleCount)]
     pub fn triangle_count(&self) -> usize {
-        self.inner.triangle_count()
+        self.hand().triangle_count()
     }
 
     /// Triangle indices, three a triangle, counter-clockwise from outside.
     /// A view of wasm memory (see the module docs on views).
     pub fn indices(&self) -> Uint32Array {
-        u32_view(self.inner.indices())
+        u32_view(self.hand().indices())
     }
 
     /// Deformed positions after the last `update()`: x, y, z a vertex, in
     /// the input's vertex order. A view of wasm memory.
     pub fn positions(&self) -> Float32Array {
-        f32_view(self.inner.positions())
+        f32_view(self.hand().positions())
     }
 
     /// Unit vertex normals after the last `update()`: x, y, z a vertex.
     /// A view of wasm memory.
     pub fn normals(&self) -> Float32Array {
-        f32_view(self.inner.normals())
+        f32_view(self.hand().normals())
     }
 
     /// Posed joint centres after the last `update()`: 25 joints × x, y, z,
@@ -401,7 +488,7 @@ impl JsHand {
     /// A view of wasm memory.
     #[wasm_bindgen(js_name = jointPositions)]
     pub fn joint_positions(&self) -> Float32Array {
-        f32_view(self.inner.joint_positions())
+        f32_view(self.hand().joint_positions())
     }
 
     /// Names of the 25 joints of `jointPositions()`, in order.
@@ -422,7 +509,7 @@ impl JsHand {
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
     ) -> Result<f32, JsError> {
         let name = &string_arg(&name, "the DOF name")?;
-        self.inner.angle(name).map_err(js_err)
+        self.hand().angle(name).map_err(js_err)
     }
 
     /// Sets a DOF (radians), clamped to its limits; returns the value set.
@@ -440,7 +527,7 @@ impl JsHand {
                 "not a finite number: angle {radians} for {name}"
             )));
         }
-        self.inner.set_angle(name, radians as f32).map_err(js_err)
+        self.hand_mut().set_angle(name, radians as f32).map_err(js_err)
     }
 
     /// `[min, max]` of a DOF, radians. Throws for an unknown name.
@@ -449,7 +536,7 @@ impl JsHand {
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
     ) -> Result<Float32Array, JsError> {
         let name = &string_arg(&name, "the DOF name")?;
-        let (lo, hi) = self.inner.limits(name).map_err(js_err)?;
+        let (lo, hi) = self.hand().limits(name).map_err(js_err)?;
         Ok(Float32Array::from(&[lo, hi][..]))
     }
 
@@ -468,13 +555,13 @@ impl JsHand {
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
     ) -> Result<(), JsError> {
         let name = &string_arg(&name, "the preset name")?;
-        self.inner.set_preset(name).map_err(js_err)
+        self.hand_mut().set_preset(name).map_err(js_err)
     }
 
     /// Deforms the mesh to the current angles. Call once a frame; allocates
     /// nothing.
     pub fn update(&mut self) {
-        self.inner.update();
+        self.hand_mut().update();
     }
 
     /// Sets a pipeline option. Takes effect at the next `update()`. Throws,
@@ -508,7 +595,7 @@ impl JsHand {
                 JsError::new(&format!("option {name} needs a boolean or a number"))
             })? as f32
         };
-        self.inner.set_option(name, v).map_err(js_err)
+        self.hand_mut().set_option(name, v).map_err(js_err)
     }
 
     /// The value of an option (see `setOption`); booleans read as 0 or 1.
@@ -518,7 +605,7 @@ impl JsHand {
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
     ) -> Result<f32, JsError> {
         let name = &string_arg(&name, "the option name")?;
-        self.inner.option(name).map_err(js_err)
+        self.hand().option(name).map_err(js_err)
     }
 
     /// The contacts found by the last `update()`, 9 numbers each:
@@ -528,7 +615,8 @@ impl JsHand {
     /// 3 ring, 4 little, 5 palm, 6 + id an object (see `partName`). A copy:
     /// it stays valid.
     pub fn contacts(&self) -> Float32Array {
-        let c = self.inner.contacts();
+        let hand = self.hand();
+        let c = hand.contacts();
         let mut out = Vec::with_capacity(c.len() * CONTACT_STRIDE);
         for k in c {
             out.extend_from_slice(&k.position.to_array());
@@ -563,7 +651,7 @@ impl JsHand {
     #[wasm_bindgen(js_name = addSphere)]
     pub fn add_sphere(&mut self, center: &[f32], radius: f32) -> Result<u32, JsError> {
         let center = vec3(center, "center")?;
-        self.inner
+        self.hand_mut()
             .add_object(Shape::Sphere { center, radius })
             .map_err(js_err)
     }
@@ -573,7 +661,7 @@ impl JsHand {
     #[wasm_bindgen(js_name = addPlane)]
     pub fn add_plane(&mut self, point: &[f32], normal: &[f32]) -> Result<u32, JsError> {
         let (point, normal) = (vec3(point, "point")?, vec3(normal, "normal")?);
-        self.inner
+        self.hand_mut()
             .add_object(Shape::Plane { point, normal })
             .map_err(js_err)
     }
@@ -583,7 +671,7 @@ impl JsHand {
     #[wasm_bindgen(js_name = addCapsule)]
     pub fn add_capsule(&mut self, a: &[f32], b: &[f32], radius: f32) -> Result<u32, JsError> {
         let (a, b) = (vec3(a, "a")?, vec3(b, "b")?);
-        self.inner
+        self.hand_mut()
             .add_object(Shape::Capsule { a, b, radius })
             .map_err(js_err)
     }
@@ -593,26 +681,27 @@ impl JsHand {
     #[wasm_bindgen(js_name = moveObject)]
     pub fn move_object(&mut self, id: u32, position: &[f32]) -> Result<(), JsError> {
         let to = vec3(position, "position")?;
-        self.inner.move_object(id, to).map_err(js_err)
+        self.hand_mut().move_object(id, to).map_err(js_err)
     }
 
     /// Removes an object. Throws for an unknown id.
     #[wasm_bindgen(js_name = removeObject)]
     pub fn remove_object(&mut self, id: u32) -> Result<(), JsError> {
-        self.inner.remove_object(id).map_err(js_err)
+        self.hand_mut().remove_object(id).map_err(js_err)
     }
 
     /// Closes every digit onto an object until it presses on it, as a hand
     /// grasps a ball; the other angles are kept. Call `update()` after.
     pub fn grasp(&mut self, id: u32) -> Result<(), JsError> {
-        self.inner.grasp(id).map_err(js_err)
+        self.hand_mut().grasp(id).map_err(js_err)
     }
 
     /// The collision primitives and fold planes as of the last `update()`,
     /// for overlays.
     #[wasm_bindgen(js_name = collisionDebug)]
     pub fn collision_debug(&self) -> CollisionDebugInfo {
-        let c = self.inner.collisions();
+        let hand = self.hand();
+        let c = hand.collisions();
         let o = js_sys::Object::new();
         let mut spheres = Vec::new();
         for (sp, p) in c.spheres().iter().zip(c.centres()) {
@@ -640,8 +729,8 @@ impl JsHand {
         }
         set(&o, "planes", &Float32Array::from(&planes[..]).into());
         let mut folds = Vec::new();
-        for j in self.inner.folding().joints() {
-            let (p, n) = crate::hand::fold::Folding::plane(j, self.inner.sweeps());
+        for j in hand.folding().joints() {
+            let (p, n) = crate::hand::fold::Folding::plane(j, hand.sweeps());
             folds.extend_from_slice(&p.to_array());
             folds.extend_from_slice(&n.to_array());
         }
@@ -667,7 +756,7 @@ impl JsHand {
     ) -> Result<(), JsError> {
         let side = handedness(options)?;
         let points = float_points(&points)?;
-        self.inner.set_from_landmarks(&points, side).map_err(js_err)
+        self.hand_mut().set_from_landmarks(&points, side).map_err(js_err)
     }
 
     /// Fits the angles to the 25 WebXR hand joints, in `XRHand` order: 75
@@ -681,7 +770,7 @@ impl JsHand {
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
         let side = handedness(options)?;
-        self.inner.set_from_xr_joints(poses, side).map_err(js_err)
+        self.hand_mut().set_from_xr_joints(poses, side).map_err(js_err)
     }
 
     /// The posed hand (as of the last `update()`) as a glTF 2.0 binary:
@@ -703,7 +792,7 @@ impl JsHand {
         } else {
             false
         };
-        Ok(self.inner.to_glb(skinned))
+        Ok(self.hand().to_glb(skinned))
     }
 
     /// The pose and palm lines as a short URL-safe string (base64url, no
@@ -712,7 +801,7 @@ impl JsHand {
     /// `docs/state-format.md` of the repository.
     #[wasm_bindgen(js_name = encodeState)]
     pub fn encode_state(&self) -> String {
-        self.inner.encode_state()
+        self.hand().encode_state()
     }
 
     /// Restores a pose and palm lines from `encodeState`'s string (angles
@@ -727,7 +816,7 @@ impl JsHand {
         #[wasm_bindgen(unchecked_param_type = "string")] s: JsValue,
     ) -> Result<(), JsError> {
         let s = &string_arg(&s, "the state string")?;
-        self.inner.decode_state(s).map_err(js_err)
+        self.hand_mut().decode_state(s).map_err(js_err)
     }
 
     /// Adds a palm line: a stroke of `u, v` pairs on the palm surface
@@ -746,26 +835,27 @@ impl JsHand {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         let width = number_field(&o, "width", crate::hand::deform::CREASE_WIDTH)?;
         let depth = number_field(&o, "depth", crate::hand::deform::CREASE_DEPTH)?;
-        self.inner.add_palm_line(uv, width, depth).map_err(js_err)
+        self.hand_mut().add_palm_line(uv, width, depth).map_err(js_err)
     }
 
     /// Removes a palm line by id. Throws for an unknown id.
     #[wasm_bindgen(js_name = removePalmLine)]
     pub fn remove_palm_line(&mut self, id: u32) -> Result<(), JsError> {
-        self.inner.remove_palm_line(id).map_err(js_err)
+        self.hand_mut().remove_palm_line(id).map_err(js_err)
     }
 
     /// Removes every palm line (the default hand's creases too).
     #[wasm_bindgen(js_name = clearPalmLines)]
     pub fn clear_palm_lines(&mut self) {
-        self.inner.clear_palm_lines();
+        self.hand_mut().clear_palm_lines();
     }
 
     /// The palm lines: `{ id, uv, width, depth }` each.
     #[wasm_bindgen(js_name = palmLines)]
     pub fn palm_lines(&self) -> PalmLineArray {
         let out = Array::new();
-        for l in self.inner.palm_lines() {
+        let hand = self.hand();
+        for l in hand.palm_lines() {
             let o = js_sys::Object::new();
             set(&o, "id", &l.id.into());
             let uv: Vec<f32> = l.points.iter().flat_map(|p| [p.x, p.y]).collect();
@@ -799,7 +889,8 @@ impl JsHand {
     /// surface sampled on a grid.
     #[wasm_bindgen(js_name = palmSurfaceDebug)]
     pub fn palm_surface_debug(&self) -> PalmSurfaceDebugInfo {
-        let palm = self.inner.palm();
+        let hand = self.hand();
+        let palm = hand.palm();
         let o = js_sys::Object::new();
         set(&o, "rows", &(crate::hand::palm::ROWS as u32).into());
         set(&o, "cols", &(crate::hand::palm::COLS as u32).into());
