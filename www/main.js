@@ -1,39 +1,50 @@
-// The demo page: loads the sweephand package exactly as a user would, poses
-// the hand with the presets, and draws it with ./renderer.js. Overlays show
-// the palm-control surface, the collision spheres and palm planes, and the
-// contacts; a ball can be put on the palm for the hand to grasp.
+// The demo page: a thin shell around the package's `Viewer`, loaded exactly
+// as a user would load it. The viewer draws the hand and handles the pointer
+// (drag joints, orbit, sketch palm lines); this file builds the panels
+// (presets, sliders, overlays), keeps the URL fragment in step with the
+// pose, and loads and exports files.
+//
+// The fragment is `#<state>` (Hand.encodeState: pose and palm lines), with
+// `&hand=left` for a left hand. It is data: it is decoded by the package,
+// never put into the page as HTML.
 
-import init, { Hand } from '../pkg/index.js';
-import { uprightFrame } from './math.js';
-import { Renderer } from './renderer.js';
+import init, { Hand, Viewer } from '../pkg/index.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('view');
 const statusEl = $('status');
 const errorEl = $('error');
+const toastEl = $('toast');
+const loadingEl = $('loading');
 const presetsEl = $('presets');
+const slidersEl = $('sliders');
+const resolutionEl = $('resolution');
+const sideEl = $('side');
+
+const DEG = 180 / Math.PI;
 
 /** What tests (and curious people in the console) can look at. */
 const state = {
   hand: null,
+  viewer: null,
   ready: false,
   lastError: null,
-  frames: 0,
+  /** The preset last chosen, until the pose is edited otherwise. */
   preset: null,
   source: 'default',
-  updateMs: null,
-  /** Which overlays are shown (the checkboxes under the header). */
-  overlays: { palm: false, spheres: false, planes: false, contacts: false },
-  /** The grasped ball, `{ id, center, radius }`, or null. */
-  ball: null,
-  /** How many contacts the contacts overlay draws now (0 when it is off). */
+  /** How many contacts the contacts overlay shows now (0 when it is off). */
   contactsDrawn: 0,
-  /** How many contacts the last update() found. */
-  contactCount: 0,
+  get frames() {
+    return state.viewer ? state.viewer.frames : 0;
+  },
+  /** The ball, `{ id, center, radius }`, or null. */
+  get ball() {
+    return state.viewer?.ball ?? null;
+  },
 };
 window.__sweephand = state;
 
-let renderer = null;
+// ---- messages ---------------------------------------------------------------
 
 function showError(err) {
   const message = err instanceof Error ? err.message : String(err);
@@ -43,298 +54,22 @@ function showError(err) {
 }
 
 function clearError() {
-  state.lastError = null; // lastError is what the page shows, if anything
+  state.lastError = null;
   errorEl.hidden = true;
   errorEl.textContent = '';
 }
 
-// ---- drawing, only when something changed ---------------------------------
-
-let pending = false;
-function requestRedraw() {
-  if (pending || !renderer) return;
-  pending = true;
-  requestAnimationFrame(() => {
-    pending = false;
-    renderer.resize();
-    renderer.draw();
-    state.frames += 1;
-    if (!state.ready && state.hand) state.ready = true;
-  });
+let toastTimer = 0;
+function toast(text) {
+  toastEl.textContent = text;
+  toastEl.hidden = false;
+  clearTimeout(toastTimer);
+  toastTimer = setTimeout(() => (toastEl.hidden = true), 2200);
 }
 
-// ---- the hand ---------------------------------------------------------------
-
-function uploadPose() {
-  // Views into wasm memory go stale whenever the memory grows, so they are
-  // taken again after every call into the module and used at once.
-  renderer.updateVertices(state.hand.positions(), state.hand.normals());
-  uploadOverlays();
-}
-
-// ---- overlays ---------------------------------------------------------------
-
-const BALL_RADIUS = 0.035;
-const BALL_GAP = 0.004; // above the palm before the grasp
-const COLORS = {
-  palmGrid: [0.45, 0.3, 0.85, 0.8],
-  palmPoint: [0.45, 0.3, 0.85, 1],
-  palmMoving: [1.0, 0.62, 0.1, 1],
-  sphere: [0.3, 0.72, 0.86, 1],
-  jointSphere: [1.0, 0.74, 0.18, 1],
-  plane: [0.3, 0.78, 0.42, 0.22],
-  planeNormal: [0.08, 0.4, 0.16, 0.9],
-  contact: [1.0, 0.1, 0.08, 1],
-  contactNormal: [1.0, 0.9, 0.1, 1],
-};
-
-/** Packs rows of numbers into one Float32Array. */
-function pack(rows, stride) {
-  const out = new Float32Array(rows.length * stride);
-  rows.forEach((r, i) => out.set(r, i * stride));
-  return out;
-}
-
-/** Builds the overlays that are switched on from the hand as last updated. */
-function uploadOverlays() {
-  const hand = state.hand;
-  const on = state.overlays;
-  const under = { spheres: [], discs: [], lines: [], points: [] };
-  const top = { discs: [], lines: [], points: [] };
-  const contacts = hand.contacts();
-  state.contactCount = contacts.length / 9;
-  if (on.palm) {
-    const d = hand.palmSurfaceDebug();
-    const n = d.samples;
-    const p = (i, j) => Array.from(d.surface.subarray(3 * (i * n + j), 3 * (i * n + j) + 3));
-    for (let i = 0; i < n; i++) {
-      for (let j = 0; j + 1 < n; j++) {
-        under.lines.push([...p(i, j), ...p(i, j + 1), ...COLORS.palmGrid, 1.5]);
-        under.lines.push([...p(j, i), ...p(j + 1, i), ...COLORS.palmGrid, 1.5]);
-      }
-    }
-    for (let k = 0; k < d.points.length / 3; k++) {
-      const moving = d.moving[k] === 1;
-      under.points.push([...d.points.subarray(3 * k, 3 * k + 3), ...(moving ? COLORS.palmMoving : COLORS.palmPoint), moving ? 9 : 6]);
-    }
-  }
-  if (on.spheres || on.planes) {
-    const d = hand.collisionDebug();
-    if (on.spheres) {
-      for (let k = 0; k < d.spheres.length / 4; k++) {
-        under.spheres.push([...d.spheres.subarray(4 * k, 4 * k + 4), ...(d.jointSpheres[k] ? COLORS.jointSphere : COLORS.sphere)]);
-      }
-    }
-    if (on.planes) {
-      for (let k = 0; k < d.planes.length / 7; k++) {
-        const q = d.planes.subarray(7 * k, 7 * k + 7);
-        // On top: they lie on the skin, and would show through it in patches.
-        top.discs.push([...q, ...COLORS.plane]);
-        const tip = [0, 1, 2].map((i) => q[i] + q[3 + i] * 0.008);
-        top.lines.push([q[0], q[1], q[2], ...tip, ...COLORS.planeNormal, 1.5]);
-      }
-    }
-  }
-  if (on.contacts) {
-    for (let k = 0; k < contacts.length / 9; k++) {
-      const c = contacts.subarray(9 * k, 9 * k + 9);
-      const tip = [0, 1, 2].map((i) => c[i] + c[3 + i] * 0.01);
-      top.lines.push([c[0], c[1], c[2], ...tip, ...COLORS.contactNormal, 2.5]);
-      top.points.push([c[0], c[1], c[2], ...COLORS.contact, 9]);
-    }
-  }
-  state.contactsDrawn = on.contacts ? contacts.length / 9 : 0;
-  const S = { spheres: 8, discs: 11, lines: 11, points: 8 };
-  const packAll = (layer) => Object.fromEntries(Object.entries(layer).map(([k, rows]) => [k, pack(rows, S[k])]));
-  renderer.setOverlays({ under: packAll(under), top: packAll(top), xray: on.palm || on.spheres });
-}
-
-function setOverlay(name, on) {
-  if (!(name in state.overlays)) throw new Error(`unknown overlay ${JSON.stringify(name)}`);
-  state.overlays[name] = Boolean(on);
-  const box = document.querySelector(`[data-overlay="${name}"]`);
-  if (box) box.checked = Boolean(on);
-  uploadOverlays();
-  updateStatus();
-  requestRedraw();
-}
-
-/** Where a ball rests on the palm: the palm surface's centre and its normal, toward the palm side. */
-function palmRest(hand) {
-  const d = hand.palmSurfaceDebug();
-  const n = d.samples;
-  const m = (n - 1) >> 1;
-  const p = (i, j) => Array.from(d.surface.subarray(3 * (i * n + j), 3 * (i * n + j) + 3));
-  const center = p(m, m);
-  const du = p(m + 1, m).map((x, k) => x - p(m - 1, m)[k]);
-  const dv = p(m, m + 1).map((x, k) => x - p(m, m - 1)[k]);
-  let normal = [du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2], du[0] * dv[1] - du[1] * dv[0]];
-  const len = Math.hypot(...normal) || 1;
-  normal = normal.map((x) => x / len);
-  // The cross product's sign flips with the hand's side (and a file's
-  // conventions): the palm's tangent planes face out of the palm, so follow them.
-  const planes = hand.collisionDebug().planes;
-  let facing = 0;
-  for (let k = 0; k < planes.length; k += 7) {
-    facing += normal[0] * planes[k + 3] + normal[1] * planes[k + 4] + normal[2] * planes[k + 5];
-  }
-  if (facing < 0) normal = normal.map((x) => -x);
-  return { center, normal };
-}
-
-/** Puts a ball on the open palm and grasps it, or takes it away and restores the pose. */
-function setBall(on) {
-  on = Boolean(on);
-  const hand = state.hand;
-  const box = $('ball');
-  if (box) box.checked = on;
-  if (on === Boolean(state.ball)) return;
-  const names = hand.dofNames();
-  if (on) {
-    const saved = { angles: names.map((n) => hand.angle(n)), preset: state.preset };
-    // Set on the open palm first, as one would put a ball in a hand; the
-    // grasp then closes every digit onto it.
-    if (hand.presetNames().includes('flat')) {
-      hand.setPreset('flat');
-      hand.update();
-    }
-    const { center, normal } = palmRest(hand);
-    const c = center.map((x, k) => x + normal[k] * (BALL_RADIUS + BALL_GAP));
-    const id = hand.addSphere(c, BALL_RADIUS);
-    try {
-      hand.grasp(id);
-    } catch (err) {
-      hand.removeObject(id);
-      names.forEach((n, i) => hand.setAngle(n, saved.angles[i]));
-      hand.update();
-      throw err;
-    }
-    state.ball = { id, center: c, radius: BALL_RADIUS, saved };
-    state.preset = null;
-    renderer.setBall(c, BALL_RADIUS);
-  } else {
-    const { id, saved } = state.ball;
-    state.ball = null;
-    hand.removeObject(id);
-    names.forEach((n, i) => hand.setAngle(n, saved.angles[i]));
-    state.preset = saved.preset;
-    renderer.setBall(null);
-  }
-  timedUpdate();
-  uploadPose();
-  markPreset();
-  updateStatus();
-  requestRedraw();
-}
-
-/** Drops the ball without touching the pose (a preset or a new hand replaces it). */
-function dropBall() {
-  if (!state.ball) return;
-  try {
-    state.hand.removeObject(state.ball.id);
-  } catch {
-    // the hand that held it is gone
-  }
-  state.ball = null;
-  $('ball').checked = false;
-  renderer.setBall(null);
-}
-
-const OPTIONS = ['foldAtJoints', 'resolveCollisions'];
-
-function setOption(name, on) {
-  if (!OPTIONS.includes(name)) throw new Error(`unknown option ${JSON.stringify(name)}`);
-  state.hand.setOption(name, Boolean(on));
-  const box = document.querySelector(`[data-option="${name}"]`);
-  if (box) box.checked = Boolean(on);
-  timedUpdate();
-  uploadPose();
-  updateStatus();
-  requestRedraw();
-}
-
-function timedUpdate() {
-  const t0 = performance.now();
-  state.hand.update();
-  state.updateMs = performance.now() - t0;
-}
-
-function markPreset() {
-  for (const b of presetsEl.querySelectorAll('button')) {
-    b.setAttribute('aria-pressed', String(b.dataset.preset === state.preset));
-  }
-}
-
-function setHand(hand, source) {
-  const old = state.hand;
-  dropBall(); // it belonged to the old hand
-  state.hand = hand;
-  state.source = source;
-  // A new hand starts at rest.
-  state.preset = hand.presetNames().includes('rest') ? 'rest' : null;
-  if (old && old !== hand) old.free();
-  // Keep the collision switches as the visitor set them.
-  let changed = false;
-  for (const name of OPTIONS) {
-    const want = document.querySelector(`[data-option="${name}"]`)?.checked ?? true;
-    if (Boolean(hand.getOption(name)) !== want) {
-      hand.setOption(name, want);
-      changed = true;
-    }
-  }
-  if (changed) hand.update();
-  // Stand the hand up for display (files come in their author's frame).
-  const model = uprightFrame(hand.jointPositions(), hand.side) ?? undefined;
-  renderer.setMesh(hand.indices(), hand.positions(), hand.normals(), model);
-  renderer.frameMesh();
-  uploadOverlays();
-  buildPresetButtons();
-  for (const side of ['left', 'right']) {
-    $(`side-${side}`).setAttribute('aria-pressed', String(hand.side === side));
-  }
-  state.updateMs = null;
-  updateStatus();
-  requestRedraw();
-}
-
-function applyPreset(name) {
-  const hand = state.hand;
-  dropBall(); // a new pose lets go of the ball
-  hand.setPreset(name);
-  timedUpdate();
-  state.preset = name;
-  uploadPose();
-  markPreset();
-  updateStatus();
-  requestRedraw();
-}
-
-function buildPresetButtons() {
-  presetsEl.replaceChildren();
-  for (const name of state.hand.presetNames()) {
-    const b = document.createElement('button');
-    b.type = 'button';
-    b.textContent = name;
-    b.dataset.preset = name;
-    b.dataset.testid = `preset-${name}`;
-    b.setAttribute('aria-pressed', String(state.preset === name));
-    b.addEventListener('click', () => run(() => applyPreset(name)));
-    presetsEl.append(b);
-  }
-}
-
-function updateStatus() {
-  const h = state.hand;
-  const parts = [];
-  const count = document.createElement('span');
-  count.dataset.testid = 'vertex-count';
-  count.textContent = String(h.vertexCount);
-  const tris = `${h.triangleCount.toLocaleString('en')} triangles`;
-  parts.push(count, ' vertices · ', tris, ` · ${h.side} hand (${state.source})`);
-  const n = state.contactCount;
-  parts.push(` · ${n} contact${n === 1 ? '' : 's'}`);
-  parts.push(state.updateMs === null ? '' : ` · update() ${state.updateMs.toFixed(2)} ms`);
-  statusEl.replaceChildren(...parts);
+function setLoading(text) {
+  loadingEl.hidden = !text;
+  if (text) $('loading-text').textContent = text;
 }
 
 /** Runs a UI action, showing any error in the page instead of losing it. */
@@ -348,37 +83,343 @@ async function run(action) {
   }
 }
 
-// ---- controls -------------------------------------------------------------
+// ---- the URL fragment -------------------------------------------------------
 
-const resolutionEl = $('resolution');
-const defaultHand = (side) => Hand.default({ side, resolution: Number(resolutionEl.value) });
+/** Splits a fragment into the state string and the hand's side. Throws for what is not ours. */
+export function parseFragment(hash) {
+  const text = hash.replace(/^#/, '');
+  if (!text) return null;
+  const [encoded, ...rest] = text.split('&');
+  let side = 'right';
+  for (const part of rest) {
+    const [k, v] = part.split('=');
+    if (k === 'hand' && (v === 'left' || v === 'right')) side = v;
+    else throw new Error(`the link's "${part.slice(0, 40)}" is not understood`);
+  }
+  return { encoded, side };
+}
 
-for (const side of ['left', 'right']) {
-  $(`side-${side}`).addEventListener('click', () =>
-    run(() => {
-      if (state.hand && state.hand.side === side && state.source === 'default') return;
-      setHand(defaultHand(side), 'default');
-    }),
+function fragmentFor(hand) {
+  return `#${hand.encodeState()}${hand.side === 'left' ? '&hand=left' : ''}`;
+}
+
+let fragmentTimer = 0;
+let lastFragment = '';
+/** Keeps the fragment holding the state, replacing (not pushing) history entries, a few times a second at most. */
+function scheduleFragment() {
+  if (fragmentTimer) return;
+  fragmentTimer = setTimeout(() => {
+    fragmentTimer = 0;
+    writeFragment();
+  }, 150);
+}
+
+function writeFragment() {
+  if (!state.hand) return;
+  const f = fragmentFor(state.hand);
+  if (f === lastFragment && location.hash === f) return;
+  lastFragment = f;
+  history.replaceState(null, '', f);
+}
+
+// ---- panels -----------------------------------------------------------------
+
+const sliders = new Map(); // DOF name -> { input, out }
+
+function groupOf(name) {
+  return name.split('.')[0];
+}
+
+function buildSliders() {
+  const hand = state.hand;
+  slidersEl.replaceChildren();
+  sliders.clear();
+  let group = null;
+  for (const name of hand.dofNames()) {
+    if (groupOf(name) !== group?.dataset.finger) {
+      group = document.createElement('fieldset');
+      group.className = 'finger';
+      group.dataset.finger = groupOf(name);
+      const legend = document.createElement('legend');
+      legend.textContent = groupOf(name);
+      group.append(legend);
+      slidersEl.append(group);
+    }
+    const [lo, hi] = hand.limits(name);
+    const row = document.createElement('label');
+    row.className = 'dof';
+    const label = document.createElement('span');
+    label.className = 'dof-name';
+    label.textContent = name.split('.').slice(1).join(' ');
+    const input = document.createElement('input');
+    input.type = 'range';
+    input.min = String(lo * DEG);
+    input.max = String(hi * DEG);
+    input.step = '0.5';
+    input.dataset.dof = name;
+    input.dataset.testid = `slider-${name}`;
+    input.setAttribute('aria-label', name);
+    const out = document.createElement('output');
+    out.className = 'dof-value';
+    input.addEventListener('input', () =>
+      run(() => {
+        state.viewer.setAngle(name, Number(input.value) / DEG);
+        state.preset = null;
+        markPreset();
+      }),
+    );
+    row.append(label, input, out);
+    group.append(row);
+    sliders.set(name, { input, out });
+  }
+  syncSliders();
+}
+
+function syncSliders() {
+  const hand = state.hand;
+  for (const [name, { input, out }] of sliders) {
+    const deg = hand.angle(name) * DEG;
+    if (document.activeElement !== input) input.value = String(deg);
+    out.textContent = `${Math.round(deg)}°`;
+  }
+}
+
+function buildPresets() {
+  presetsEl.replaceChildren();
+  for (const name of state.hand.presetNames()) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.textContent = name;
+    b.dataset.preset = name;
+    b.dataset.testid = `preset-${name}`;
+    b.addEventListener('click', () => run(() => applyPreset(name)));
+    presetsEl.append(b);
+  }
+  markPreset();
+}
+
+function markPreset() {
+  for (const b of presetsEl.querySelectorAll('button')) {
+    b.setAttribute('aria-pressed', String(b.dataset.preset === state.preset));
+  }
+}
+
+function applyPreset(name) {
+  state.viewer.setPreset(name);
+  state.preset = name;
+  $('ball').checked = false;
+  markPreset();
+}
+
+function syncEditButtons() {
+  $('undo').disabled = !state.viewer.canUndo;
+  $('redo').disabled = !state.viewer.canRedo;
+}
+
+function updateStatus() {
+  const h = state.hand;
+  const v = state.viewer;
+  const count = document.createElement('span');
+  count.dataset.testid = 'vertex-count';
+  count.textContent = h.vertexCount.toLocaleString('en');
+  const ms = document.createElement('span');
+  ms.dataset.testid = 'update-ms';
+  ms.textContent = v.updateMs.toFixed(2);
+  const contacts = h.contacts().length / 9;
+  state.contactsDrawn = v.overlay('contacts') ? contacts : 0;
+  statusEl.replaceChildren(
+    count,
+    ` vertices · ${h.triangleCount.toLocaleString('en')} triangles · ${h.side} hand (${state.source}) · `,
+    `${contacts} contact${contacts === 1 ? '' : 's'} · update() `,
+    ms,
+    ' ms',
   );
 }
 
+/** After every frame in which the hand changed. */
+function onHandChanged() {
+  syncSliders();
+  syncEditButtons();
+  updateStatus();
+  scheduleFragment();
+}
+
+// ---- the hand ---------------------------------------------------------------
+
+const OPTIONS = ['foldAtJoints', 'resolveCollisions'];
+
+function setOption(name, on) {
+  if (!OPTIONS.includes(name)) throw new Error(`unknown option ${JSON.stringify(name)}`);
+  state.hand.setOption(name, Boolean(on));
+  const box = document.querySelector(`[data-option="${name}"]`);
+  if (box) box.checked = Boolean(on);
+}
+
+function setOverlay(name, on) {
+  state.viewer.setOverlay(name, Boolean(on));
+  const box = document.querySelector(`[data-overlay="${name}"]`);
+  if (box) box.checked = Boolean(on);
+  updateStatus();
+}
+
+function setBall(on) {
+  try {
+    state.viewer.setBall(Boolean(on));
+    if (on) state.preset = null;
+    markPreset();
+  } finally {
+    $('ball').checked = Boolean(state.viewer.ball);
+  }
+}
+
+function setMode(mode) {
+  state.viewer.mode = mode;
+  $('mode-pose').setAttribute('aria-pressed', String(mode === 'pose'));
+  $('mode-sketch').setAttribute('aria-pressed', String(mode === 'sketch'));
+  document.body.dataset.mode = mode;
+  $('hint-text').textContent =
+    mode === 'sketch'
+      ? 'draw on the palm: add a line · click a line: erase · drag off the palm: turn'
+      : 'drag a handle: bend · drag: turn · right-drag: pan · wheel: zoom';
+  if (mode === 'sketch') state.viewer.facePalm();
+}
+
+/** Shows a new hand; the previous one is freed. */
+function setHand(hand, source) {
+  const old = state.hand;
+  state.hand = hand;
+  state.source = source;
+  state.preset = 'rest';
+  for (const name of OPTIONS) {
+    const want = document.querySelector(`[data-option="${name}"]`)?.checked ?? true;
+    hand.setOption(name, want);
+  }
+  if (state.viewer) {
+    state.viewer.setHand(hand);
+  } else {
+    const overlays = [...document.querySelectorAll('[data-overlay]')].filter((b) => b.checked).map((b) => b.dataset.overlay);
+    state.viewer = new Viewer(canvas, hand, { overlays });
+    state.viewer.onChange(onHandChanged);
+  }
+  if (old && old !== hand) old.free();
+  $('ball').checked = false;
+  sideEl.value = hand.side;
+  buildPresets();
+  buildSliders();
+  syncEditButtons();
+  updateStatus();
+  scheduleFragment();
+}
+
+function defaultHand(side) {
+  return Hand.default({ side, resolution: Number(resolutionEl.value) });
+}
+
+/** Loads a .glb from its bytes; on failure the previous hand stays. */
+async function loadGlb(file) {
+  setLoading(`Loading ${file.name}…`);
+  try {
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    // Throws before anything changes when the file is not a usable hand.
+    const hand = Hand.fromGlb(bytes);
+    setHand(hand, file.name);
+    toast(`Loaded ${file.name}: ${hand.vertexCount.toLocaleString('en')} vertices`);
+  } catch (err) {
+    throw new Error(`${file.name}: ${err instanceof Error ? err.message : err}`);
+  } finally {
+    setLoading(null);
+  }
+}
+
+function download(bytes, name) {
+  const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+// ---- controls -------------------------------------------------------------
+
+sideEl.addEventListener('change', () => run(() => setHand(defaultHand(sideEl.value), 'default')));
 resolutionEl.addEventListener('change', () =>
-  run(() => setHand(defaultHand(state.hand?.side ?? 'right'), 'default')),
+  run(() => {
+    // The pose and lines carry over to the new mesh.
+    const keep = state.hand.encodeState();
+    const hand = defaultHand(state.hand.side);
+    hand.decodeState(keep);
+    setHand(hand, 'default');
+  }),
 );
 
 $('glb-input').addEventListener('change', (ev) => {
   const input = ev.target;
   const file = input.files?.[0];
   if (!file) return;
-  run(async () => {
-    const bytes = new Uint8Array(await file.arrayBuffer());
-    // On failure this throws before anything changes: the previous hand stays.
-    const hand = Hand.fromGlb(bytes);
-    setHand(hand, file.name);
-  }).finally(() => {
+  run(() => loadGlb(file)).finally(() => {
     input.value = ''; // choosing the same file again fires change again
   });
 });
+
+const stage = $('stage');
+const dropHint = $('drop-hint');
+stage.addEventListener('dragover', (ev) => {
+  if (![...(ev.dataTransfer?.types ?? [])].includes('Files')) return;
+  ev.preventDefault();
+  dropHint.hidden = false;
+});
+stage.addEventListener('dragleave', (ev) => {
+  if (ev.target === stage || ev.target === dropHint) dropHint.hidden = true;
+});
+stage.addEventListener('drop', (ev) => {
+  ev.preventDefault();
+  dropHint.hidden = true;
+  const file = ev.dataTransfer?.files?.[0];
+  if (file) run(() => loadGlb(file));
+});
+
+$('export').addEventListener('click', () =>
+  run(() => {
+    const base = state.source === 'default' ? 'sweephand' : state.source.replace(/\.glb$/i, '');
+    download(state.hand.toGlb({ skinned: true }), `${base}-${state.preset ?? 'posed'}.glb`);
+  }),
+);
+
+$('copy-link').addEventListener('click', () =>
+  run(async () => {
+    writeFragment();
+    const url = location.href;
+    try {
+      await navigator.clipboard.writeText(url);
+      toast('Link copied');
+    } catch {
+      // No clipboard (an insecure origin, or permission refused): show it to copy by hand.
+      window.prompt('Copy this link:', url);
+    }
+  }),
+);
+
+$('undo').addEventListener('click', () => run(() => state.viewer.undo()));
+$('redo').addEventListener('click', () => run(() => state.viewer.redo()));
+document.addEventListener('keydown', (ev) => {
+  if (!state.viewer || ev.target instanceof HTMLInputElement || ev.target instanceof HTMLSelectElement) return;
+  const mod = ev.ctrlKey || ev.metaKey;
+  const key = ev.key.toLowerCase();
+  if (mod && key === 'z') {
+    ev.preventDefault();
+    run(() => (ev.shiftKey ? state.viewer.redo() : state.viewer.undo()));
+  } else if (mod && key === 'y') {
+    ev.preventDefault();
+    run(() => state.viewer.redo());
+  }
+});
+
+$('mode-pose').addEventListener('click', () => run(() => setMode('pose')));
+$('mode-sketch').addEventListener('click', () => run(() => setMode('sketch')));
+$('clear-lines').addEventListener('click', () => run(() => state.viewer.clearLines()));
 
 for (const box of document.querySelectorAll('[data-overlay]')) {
   box.addEventListener('change', () => run(() => setOverlay(box.dataset.overlay, box.checked)));
@@ -386,109 +427,71 @@ for (const box of document.querySelectorAll('[data-overlay]')) {
 for (const box of document.querySelectorAll('[data-option]')) {
   box.addEventListener('change', () => run(() => setOption(box.dataset.option, box.checked)));
 }
-$('ball').addEventListener('change', (ev) =>
-  run(async () => {
-    try {
-      setBall(ev.target.checked);
-    } finally {
-      ev.target.checked = Boolean(state.ball); // shows what is, even after an error
-    }
-  }),
-);
-
-$('reset-view').addEventListener('click', () => {
-  renderer?.resetView();
-  requestRedraw();
-});
-
-// Orbit by dragging, zoom with the wheel, double-click to reset.
-let drag = null;
-canvas.addEventListener('pointerdown', (ev) => {
-  drag = { x: ev.clientX, y: ev.clientY, id: ev.pointerId };
-  canvas.setPointerCapture(ev.pointerId);
-  canvas.classList.add('dragging');
-});
-canvas.addEventListener('pointermove', (ev) => {
-  if (!drag || ev.pointerId !== drag.id || !renderer) return;
-  const dx = ev.clientX - drag.x;
-  const dy = ev.clientY - drag.y;
-  drag.x = ev.clientX;
-  drag.y = ev.clientY;
-  const s = (2 * Math.PI) / Math.max(400, canvas.clientWidth);
-  renderer.orbit(-dx * s, dy * s);
-  requestRedraw();
-});
-const endDrag = (ev) => {
-  if (drag && ev.pointerId === drag.id) {
-    drag = null;
-    canvas.classList.remove('dragging');
-  }
-};
-canvas.addEventListener('pointerup', endDrag);
-canvas.addEventListener('pointercancel', endDrag);
-canvas.addEventListener(
-  'wheel',
-  (ev) => {
-    ev.preventDefault();
-    renderer?.zoomBy(Math.exp(ev.deltaY * 0.0012));
-    requestRedraw();
-  },
-  { passive: false },
-);
-canvas.addEventListener('dblclick', () => {
-  renderer?.resetView();
-  requestRedraw();
-});
-
-new ResizeObserver(() => requestRedraw()).observe(canvas);
-// devicePixelRatio changes (zoom, moving to another screen) don't resize the element.
-function watchDpr() {
-  matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener(
-    'change',
-    () => {
-      requestRedraw();
-      watchDpr();
-    },
-    { once: true },
-  );
-}
-watchDpr();
+$('ball').addEventListener('change', (ev) => run(() => setBall(ev.target.checked)));
+$('reset-view').addEventListener('click', () => state.viewer?.resetView());
 
 window.addEventListener('error', (ev) => showError(ev.error ?? ev.message));
 window.addEventListener('unhandledrejection', (ev) => showError(ev.reason));
+// Someone edits the fragment by hand, or goes back to a link.
+window.addEventListener('hashchange', () => {
+  if (location.hash === lastFragment) return;
+  run(() => restoreFragment());
+});
+
+/** Applies the fragment to the page's hand; a bad one shows why and leaves the hand as it is. */
+function restoreFragment() {
+  let parsed;
+  try {
+    parsed = parseFragment(location.hash);
+    if (!parsed) return;
+    if (parsed.side !== state.hand.side) {
+      const hand = defaultHand(parsed.side);
+      hand.decodeState(parsed.encoded); // throws before the page changes
+      setHand(hand, 'default');
+    }
+    state.viewer.setState(parsed.encoded);
+    state.preset = null;
+    markPreset();
+  } catch (err) {
+    lastFragment = '';
+    writeFragment();
+    throw new Error(`This link's pose could not be read, so the default pose is shown. (${err instanceof Error ? err.message : err})`);
+  }
+}
 
 // ---- start ----------------------------------------------------------------
 
 async function start() {
+  setLoading('Loading sweephand…');
   try {
     await init();
   } catch (err) {
     throw new Error(`could not load the sweephand package from /pkg/ (run \`npm run build\`): ${err.message}`);
   }
-  renderer = new Renderer(canvas);
-  // For tests and the console: the camera, and a redraw after changing the
-  // hand directly (`__sweephand.hand.setOption(...)`, then `refresh()`).
-  state.renderer = renderer;
-  state.refresh = () => {
-    state.hand.update();
-    uploadPose();
-    updateStatus();
-    requestRedraw();
-  };
-  // Overlays (`palm`, `spheres`, `planes`, `contacts`), the ball, and the
-  // collision switches (`foldAtJoints`, `resolveCollisions`), as the
-  // checkboxes set them.
-  state.setOverlay = setOverlay;
-  state.setBall = setBall;
-  state.setOption = setOption;
-  resolutionEl.value = '7500';
+  setLoading('Building the hand…');
   // What a reload may have left checked: the page starts plain.
-  for (const box of document.querySelectorAll('[data-overlay], #ball')) box.checked = false;
+  for (const box of document.querySelectorAll('[data-overlay]')) box.checked = box.dataset.overlay === 'handles';
   for (const box of document.querySelectorAll('[data-option]')) box.checked = true;
-  setHand(Hand.default({ side: 'right' }), 'default');
+  $('ball').checked = false;
+  resolutionEl.value = '7500';
+  let wanted = 'right';
+  try {
+    wanted = parseFragment(location.hash)?.side ?? 'right';
+  } catch {
+    // reported by restoreFragment below
+  }
+  setHand(defaultHand(wanted), 'default');
+  await run(() => restoreFragment());
+  setMode('pose');
+  // Test hooks, as the controls do it.
+  Object.assign(state, { setOverlay, setBall, setOption, setMode, applyPreset, setHand: (h, s) => setHand(h, s ?? 'script') });
+  await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  setLoading(null);
+  state.ready = true;
 }
 
 start().catch((err) => {
+  setLoading(null);
   console.warn(err);
   showError(err);
 });

@@ -232,7 +232,7 @@ fn memory_buffer() -> JsValue {
         .buffer()
 }
 
-fn f32_view(data: &[f32]) -> Float32Array {
+pub(crate) fn f32_view(data: &[f32]) -> Float32Array {
     Float32Array::new_with_byte_offset_and_length(
         &memory_buffer(),
         data.as_ptr() as u32,
@@ -240,7 +240,7 @@ fn f32_view(data: &[f32]) -> Float32Array {
     )
 }
 
-fn u32_view(data: &[u32]) -> Uint32Array {
+pub(crate) fn u32_view(data: &[u32]) -> Uint32Array {
     Uint32Array::new_with_byte_offset_and_length(
         &memory_buffer(),
         data.as_ptr() as u32,
@@ -879,7 +879,7 @@ impl JsHand {
     ) -> Result<Option<Float32Array>, JsError> {
         let (o, d) = (vec3(origin, "origin")?, vec3(direction, "direction")?);
         Ok(self
-            .inner
+            .hand()
             .pick_palm(o, d)
             .map(|uv| Float32Array::from(&[uv.x, uv.y][..])))
     }

@@ -12,4 +12,6 @@ pub mod scene;
 #[cfg(target_arch = "wasm32")]
 pub(crate) mod gl;
 #[cfg(target_arch = "wasm32")]
+mod shaders;
+#[cfg(target_arch = "wasm32")]
 pub(crate) mod web;
