@@ -172,7 +172,7 @@ fn handedness(options: Option<TrackerOptions>) -> Result<Option<Side>, JsError> 
 
 /// A string argument, or an error naming what was given instead (a
 /// non-string passed where wasm-bindgen expects `&str` would trap).
-fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {
+pub(crate) fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {
     v.as_string().ok_or_else(|| {
         let got = if v.is_undefined() {
             "undefined".to_string()

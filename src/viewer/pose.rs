@@ -74,6 +74,26 @@ impl Default for Kinematics {
 }
 
 impl Kinematics {
+    /// How a joint moves on screen per radian of DOF `i` (px/rad), taken
+    /// inward from a limit.
+    fn derivative(
+        &mut self,
+        rig: &Rig,
+        limits: &[(f32, f32); DOF_COUNT],
+        pose: &Pose,
+        i: usize,
+        j: JointId,
+        model: Mat4,
+        view: &View,
+    ) -> Option<Vec2> {
+        const EPS: f32 = 0.01;
+        let p = self.joint_px(rig, pose, j, model, view)?;
+        let mut q = *pose;
+        let h = if q[i] + EPS > limits[i].1 { -EPS } else { EPS };
+        q[i] += h;
+        Some((self.joint_px(rig, &q, j, model, view)? - p) / h)
+    }
+
     fn joint_px(&mut self, rig: &Rig, pose: &Pose, j: JointId, model: Mat4, view: &View) -> Option<Vec2> {
         rig.pose(pose, &mut self.frames, &mut self.joints);
         view.project(model.transform_point3(self.joints[j.index()]))
@@ -81,67 +101,82 @@ impl Kinematics {
     }
 }
 
-/// One step of the drag: bends `handle`'s joint (flexion, and abduction
-/// where it has one) so that its child joint shows as near `target` (CSS
-/// pixels) as the limits allow. Damped Gauss–Newton on a numerical
-/// Jacobian; the other DOFs are kept. Returns whether the pose changed.
-pub fn drag_to(
+/// Pixels across the bend direction a drag may stray before it spreads.
+const SPREAD_DEAD_ZONE: f32 = 12.0;
+
+/// How a drag of one handle maps to angles, fixed when the drag starts.
+///
+/// The child joint moves, per radian of flexion, along `a` on screen; but
+/// seen from the palm or the back, flexion moves it toward or away from the
+/// eye and the finger only looks shorter. So flexion follows the pointer's
+/// offset along a blend of `a` (as much as flexion shows on screen) and of
+/// "toward the joint" (the rest): drag across the finger seen from the
+/// side, or down the finger seen from the palm, and it bends. Abduction
+/// follows the offset across that, at its own rate on screen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DragFrame {
+    start: Pose,
+    /// Unit screen direction that bends, and px per radian along it.
+    bend: (Vec2, f32),
+    /// Unit screen direction that spreads, and px per radian.
+    spread: Option<(Vec2, f32)>,
+}
+
+/// The drag frame of `handle` at `pose`; `None` when the joint cannot be
+/// seen (behind the eye).
+#[must_use]
+pub fn begin_drag(
     rig: &Rig,
     limits: &[(f32, f32); DOF_COUNT],
-    pose: &mut Pose,
+    pose: &Pose,
     handle: &Handle,
-    target: Vec2,
     model: Mat4,
     view: &View,
     k: &mut Kinematics,
+) -> Option<DragFrame> {
+    let joint = k.joint_px(rig, pose, handle.joint, model, view)?;
+    let child = k.joint_px(rig, pose, handle.child, model, view)?;
+    let a = k.derivative(rig, limits, pose, handle.flex, handle.child, model, view)?;
+    let bone = child - joint;
+    let reach = bone.length().max(a.length()).max(8.0);
+    let shown = (a.length() / reach).clamp(0.0, 1.0);
+    let toward_joint = -bone.normalize_or(Vec2::Y);
+    let dir = (a.normalize_or_zero() * shown + toward_joint * (1.0 - shown * shown).sqrt()).normalize_or(Vec2::Y);
+    let spread = handle.abd.and_then(|abd| {
+        let b = k.derivative(rig, limits, pose, abd, handle.child, model, view)?;
+        let across = Vec2::new(-dir.y, dir.x);
+        let rate = b.dot(across);
+        (rate.abs() > 1.0).then(|| (across * rate.signum(), rate.abs()))
+    });
+    Some(DragFrame {
+        start: *pose,
+        bend: (dir, reach),
+        spread,
+    })
+}
+
+/// The pose for a pointer `offset` (CSS px) from where the drag started:
+/// the drag frame's start pose with the handle's flexion (and abduction)
+/// moved, within the limits. Returns whether `pose` changed.
+pub fn drag_pose(
+    frame: &DragFrame,
+    handle: &Handle,
+    limits: &[(f32, f32); DOF_COUNT],
+    offset: Vec2,
+    pose: &mut Pose,
 ) -> bool {
-    if !target.is_finite() {
+    if !offset.is_finite() {
         return false;
     }
     let before = *pose;
-    let dofs = [Some(handle.flex), handle.abd];
-    const EPS: f32 = 0.01;
-    for _ in 0..8 {
-        let Some(p) = k.joint_px(rig, pose, handle.child, model, view) else {
-            break;
-        };
-        let r = p - target;
-        if r.length() < 0.25 {
-            break;
-        }
-        let mut cols = [Vec2::ZERO; 2];
-        for (c, d) in cols.iter_mut().zip(dofs) {
-            let Some(i) = d else { continue };
-            let mut q = *pose;
-            // Differences taken inward from a limit stay inside it.
-            let step = if q[i] + EPS > limits[i].1 { -EPS } else { EPS };
-            q[i] += step;
-            if let Some(pq) = k.joint_px(rig, &q, handle.child, model, view) {
-                *c = (pq - p) / step;
-            }
-        }
-        // (JᵀJ + λI) δ = −Jᵀ r, 2×2.
-        let (a, b) = (cols[0], cols[1]);
-        let (jtj00, jtj01, jtj11) = (a.dot(a), a.dot(b), b.dot(b));
-        let lambda = 0.05 * (jtj00 + jtj11) + 1e-3;
-        let (m00, m01, m11) = (jtj00 + lambda, jtj01, jtj11 + lambda);
-        let (g0, g1) = (-a.dot(r), -b.dot(r));
-        let det = m00 * m11 - m01 * m01;
-        if det.abs() < 1e-12 {
-            break;
-        }
-        let mut delta = Vec2::new((g0 * m11 - g1 * m01) / det, (m00 * g1 - m01 * g0) / det);
-        delta = delta.clamp_length_max(0.3);
-        let mut moved = false;
-        for (d, i) in [delta.x, delta.y].into_iter().zip(dofs) {
-            let Some(i) = i else { continue };
-            let v = (pose[i] + d).clamp(limits[i].0, limits[i].1);
-            moved |= (v - pose[i]).abs() > 1e-6;
-            pose[i] = v;
-        }
-        if !moved {
-            break;
-        }
+    let set = |pose: &mut Pose, i: usize, v: f32| pose[i] = v.clamp(limits[i].0, limits[i].1);
+    let (dir, rate) = frame.bend;
+    set(pose, handle.flex, frame.start[handle.flex] + offset.dot(dir) / rate);
+    if let (Some(abd), Some((dir, rate))) = (handle.abd, frame.spread) {
+        // A dead zone: a drag a little off the finger's line does not spread it.
+        let x = offset.dot(dir);
+        let x = x.signum() * (x.abs() - SPREAD_DEAD_ZONE).max(0.0);
+        set(pose, abd, frame.start[abd] + x / rate);
     }
     *pose != before
 }
@@ -348,40 +383,79 @@ mod tests {
         assert_eq!(h.iter().find(|h| h.name == "thumb.ip").unwrap().child, JointId::ThumbTip);
     }
 
-    #[test]
-    fn dragging_follows_the_pointer_within_the_limits() {
-        let mut hand = hand();
-        hand.update();
+    fn framed_view(hand: &Hand, yaw: f32) -> (Mat4, View) {
         let model = upright_frame(hand.joint_positions(), hand.side()).unwrap();
         let mut cam = Camera::default();
         let pts: Vec<Vec3> = hand.deformed().iter().map(|p| model.transform_point3(*p)).collect();
         let (lo, hi) = crate::viewer::camera::bounds(pts.into_iter()).unwrap();
         cam.frame(lo, hi);
-        let view = cam.view(Vec2::new(800.0, 600.0));
+        cam.yaw = yaw;
+        (model, cam.view(Vec2::new(800.0, 600.0)))
+    }
+
+    #[test]
+    fn dragging_down_the_finger_seen_from_the_palm_bends_it() {
+        let mut hand = hand();
+        hand.update();
+        // The viewer's home view: the palm, a little from the side.
+        let (model, view) = framed_view(&hand, 22f32.to_radians());
         let h = handles().into_iter().find(|h| h.name == "index.mcp").unwrap();
+        let abd = h.abd.unwrap();
         let limits = all_limits(&hand);
         let mut k = Kinematics::default();
-        let mut pose = *hand.angles();
-        let start = k.joint_px(hand.rig(), &pose, h.child, model, &view).unwrap();
-        // Down the screen a little: the finger bends toward the palm.
-        let target = start + Vec2::new(0.0, 25.0);
-        assert!(drag_to(hand.rig(), &limits, &mut pose, &h, target, model, &view, &mut k));
-        assert!(pose[h.flex] > hand.angles()[h.flex] + 0.05, "flex {} → {}", hand.angles()[h.flex], pose[h.flex]);
-        let reached = k.joint_px(hand.rig(), &pose, h.child, model, &view).unwrap();
-        assert!((reached - target).length() < (start - target).length() * 0.5, "{start} → {reached}, wanted {target}");
-        // Only that joint's DOFs moved.
-        for (i, (a, b)) in pose.iter().zip(hand.angles()).enumerate() {
-            if i != h.flex && Some(i) != h.abd {
+        let rest = *hand.angles();
+        let f = begin_drag(hand.rig(), &limits, &rest, &h, model, &view, &mut k).unwrap();
+        let mut pose = rest;
+        assert!(drag_pose(&f, &h, &limits, Vec2::new(0.0, 30.0), &mut pose));
+        assert!(pose[h.flex] > rest[h.flex] + 0.2, "flex {} → {}", rest[h.flex], pose[h.flex]);
+        assert!((pose[abd] - rest[abd]).abs() < 0.1, "abd {} → {}", rest[abd], pose[abd]);
+        // Only that joint's DOFs move.
+        for (i, (a, b)) in pose.iter().zip(&rest).enumerate() {
+            if i != h.flex && i != abd {
                 assert_eq!(a, b, "{}", DOFS[i].name);
             }
         }
-        // Far beyond reach: stops at the limit.
-        let mut far = *hand.angles();
-        for _ in 0..20 {
-            drag_to(hand.rig(), &limits, &mut far, &h, start + Vec2::new(0.0, 2000.0), model, &view, &mut k);
-        }
-        assert!(far[h.flex] <= limits[h.flex].1 + 1e-6);
-        assert!(!drag_to(hand.rig(), &limits, &mut far, &h, Vec2::NAN, model, &view, &mut k));
+        // Up the finger: it straightens past rest, to its limit at most.
+        let mut up = rest;
+        drag_pose(&f, &h, &limits, Vec2::new(0.0, -2000.0), &mut up);
+        assert_eq!(up[h.flex], limits[h.flex].0);
+        // Far down: the flexion limit.
+        let mut far = rest;
+        drag_pose(&f, &h, &limits, Vec2::new(0.0, 2000.0), &mut far);
+        assert_eq!(far[h.flex], limits[h.flex].1);
+        // Sideways: it spreads, and the spread follows the pointer's side.
+        let (dir, _) = f.spread.unwrap();
+        let mut wide = rest;
+        drag_pose(&f, &h, &limits, dir * 30.0, &mut wide);
+        assert!(wide[abd] > rest[abd] + 0.05, "abd {} → {}", rest[abd], wide[abd]);
+        let before = k.joint_px(hand.rig(), &rest, h.child, model, &view).unwrap();
+        let after = k.joint_px(hand.rig(), &wide, h.child, model, &view).unwrap();
+        assert!((after - before).dot(dir) > 5.0, "{before} → {after} along {dir}");
+        // NaN changes nothing.
+        let mut same = rest;
+        assert!(!drag_pose(&f, &h, &limits, Vec2::NAN, &mut same));
+        assert_eq!(same, rest);
+    }
+
+    #[test]
+    fn dragging_across_the_finger_seen_from_the_side_bends_it_under_the_pointer() {
+        let mut hand = hand();
+        hand.update();
+        // From the thumb side (+X of the display frame is the index side of a right hand).
+        let (model, view) = framed_view(&hand, 90f32.to_radians());
+        let h = handles().into_iter().find(|h| h.name == "index.pip").unwrap();
+        let limits = all_limits(&hand);
+        let mut k = Kinematics::default();
+        let rest = *hand.angles();
+        let f = begin_drag(hand.rig(), &limits, &rest, &h, model, &view, &mut k).unwrap();
+        let a = k.derivative(hand.rig(), &limits, &rest, h.flex, h.child, model, &view).unwrap();
+        let mut pose = rest;
+        drag_pose(&f, &h, &limits, a.normalize() * 10.0, &mut pose);
+        assert!(pose[h.flex] > rest[h.flex] + 0.05);
+        // The child joint lands near the pointer.
+        let start = k.joint_px(hand.rig(), &rest, h.child, model, &view).unwrap();
+        let now = k.joint_px(hand.rig(), &pose, h.child, model, &view).unwrap();
+        assert!((now - (start + a.normalize() * 10.0)).length() < 4.0, "{start} → {now}");
     }
 
     #[test]

@@ -17,9 +17,9 @@ use web_sys::{Event, EventTarget, HtmlCanvasElement, MouseEvent, PointerEvent, W
 
 use super::camera::{bounds, upright_frame, Camera, View};
 use super::gl::{Ball, Frame, Renderer};
-use super::pose::{self, all_limits, drag_to, handles, History, Kinematics, Tween};
+use super::pose::{self, all_limits, handles, History, Kinematics, Tween};
 use super::scene::{self, Overlays, Pointer, Shown, OVERLAY_NAMES};
-use crate::api::{JsHand, SharedHand};
+use crate::api::{string_arg, JsHand, SharedHand};
 use crate::hand::dof::{Pose, DOFS, DOF_COUNT};
 use crate::hand::Hand;
 
@@ -65,7 +65,7 @@ enum Gesture {
     None,
     Orbit { id: i32, last: Vec2 },
     Pan { id: i32, last: Vec2 },
-    Joint { id: i32, handle: usize, offset: Vec2 },
+    Joint { id: i32, handle: usize, start: Vec2, frame: pose::DragFrame },
     Stroke { id: i32, start: Vec2, moved: bool },
     Pinch { dist: f32, mid: Vec2 },
 }
@@ -127,6 +127,9 @@ struct State {
     update_ms: f64,
     frames: u32,
     on_change: Option<js_sys::Function>,
+    /// Tell `onChange` at the next frame even if the hand did not change
+    /// (an undo step was recorded).
+    notify: bool,
     size: Vec2,
     pixel_ratio: f32,
 }
@@ -247,7 +250,7 @@ impl State {
             self.frames += 1;
             self.draw_dirty = false;
         }
-        (again, changed)
+        (again, changed || std::mem::take(&mut self.notify))
     }
 
     fn local(&self, ev: &MouseEvent) -> Vec2 {
@@ -309,6 +312,7 @@ impl State {
     fn record(&mut self, key: Option<usize>) {
         let hand = self.shared.get();
         self.history.record(&hand, key);
+        self.notify = true;
     }
 
     fn pinch(&self) -> Option<(f32, Vec2)> {
@@ -344,16 +348,15 @@ impl State {
         if let Some(h) = self.pick_handle(at) {
             self.tween = None;
             let view = self.view();
-            let hand = self.hand();
-            let c = self.handles[h].child.index();
-            let child = Vec3::from_slice(&hand.joint_positions()[3 * c..3 * c + 3]);
-            drop(hand);
-            let offset = view
-                .project(self.model.transform_point3(child))
-                .map_or(Vec2::ZERO, |(px, _)| px - at);
-            self.gesture = Gesture::Joint { id, handle: h, offset };
-            self.overlays_dirty = true;
-            return;
+            let frame = {
+                let hand = self.shared.get();
+                pose::begin_drag(hand.rig(), &self.limits, hand.angles(), &self.handles[h], self.model, &view, &mut self.kin)
+            };
+            if let Some(frame) = frame {
+                self.gesture = Gesture::Joint { id, handle: h, start: at, frame };
+                self.overlays_dirty = true;
+                return;
+            }
         }
         if self.mode == Mode::Sketch {
             if let Some(uv) = self.pick_palm(at) {
@@ -392,15 +395,10 @@ impl State {
                 self.gesture = Gesture::Pan { id, last: at };
                 self.draw_dirty = true;
             }
-            Gesture::Joint { id: gid, handle, offset } if gid == id => {
-                let view = self.view();
-                let mut pose = *self.hand().angles();
-                let changed = {
-                    let hand = self.shared.get();
-                    drag_to(hand.rig(), &self.limits, &mut pose, &self.handles[handle], at + offset, self.model, &view, &mut self.kin)
-                };
-                if changed {
-                    // Poses from the solver are finite and within the limits.
+            Gesture::Joint { id: gid, handle, start, frame } if gid == id => {
+                let mut pose = *self.shared.get().angles();
+                if pose::drag_pose(&frame, &self.handles[handle], &self.limits, at - start, &mut pose) {
+                    // Drag poses are finite and within the limits.
                     let _ = self.shared.get_mut().set_angles(&pose);
                 }
             }
@@ -602,6 +600,7 @@ impl Viewer {
             update_ms: 0.0,
             frames: 0,
             on_change: None,
+            notify: false,
             size: Vec2::ONE,
             pixel_ratio: 1.0,
         };
@@ -669,7 +668,7 @@ impl Viewer {
             // Never re-entered: events come from the browser, not from us.
             let Ok(mut s) = st.try_borrow_mut() else { return };
             f(&mut s, &ev);
-            let dirty = s.draw_dirty || s.overlays_dirty || s.seen != Some(s.shared.revision());
+            let dirty = s.draw_dirty || s.overlays_dirty || s.notify || s.seen != Some(s.shared.revision());
             let _ = s.canvas.style().set_property("cursor", s.cursor());
             drop(s);
             if dirty {
@@ -782,7 +781,12 @@ impl Viewer {
 
     /// Shows or hides an overlay. Throws for an unknown name.
     #[wasm_bindgen(js_name = setOverlay)]
-    pub fn set_overlay(&mut self, name: &str, on: bool) -> Result<(), JsValue> {
+    pub fn set_overlay(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        on: bool,
+    ) -> Result<(), JsValue> {
+        let name = &string_arg(&name, "the overlay name")?;
         self.with(|s| {
             if !s.shown.set(name, on) {
                 return Err(unknown_overlay(name));
@@ -793,13 +797,14 @@ impl Viewer {
     }
 
     /// Whether an overlay is shown. Throws for an unknown name.
-    pub fn overlay(&self, name: &str) -> Result<bool, JsValue> {
+    pub fn overlay(&self, #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue) -> Result<bool, JsValue> {
+        let name = &string_arg(&name, "the overlay name")?;
         self.state.borrow().shown.get(name).ok_or_else(|| unknown_overlay(name))
     }
 
     /// `'pose'` (drag joints; the default) or `'sketch'` (draw palm lines
     /// on the palm; click a line to erase it).
-    #[wasm_bindgen(getter)]
+    #[wasm_bindgen(getter, unchecked_return_type = "'pose' | 'sketch'")]
     pub fn mode(&self) -> String {
         match self.state.borrow().mode {
             Mode::Pose => "pose".into(),
@@ -809,8 +814,9 @@ impl Viewer {
 
     /// Sets the mode. Throws for anything but `'pose'` or `'sketch'`.
     #[wasm_bindgen(setter)]
-    pub fn set_mode(&mut self, mode: &str) -> Result<(), JsValue> {
-        let m = match mode {
+    pub fn set_mode(&mut self, #[wasm_bindgen(unchecked_param_type = "'pose' | 'sketch'")] mode: JsValue) -> Result<(), JsValue> {
+        let mode = &string_arg(&mode, "the mode")?;
+        let m = match mode.as_str() {
             "pose" => Mode::Pose,
             "sketch" => Mode::Sketch,
             _ => return Err(js_error(&format!("mode must be 'pose' or 'sketch', not {mode:?}"))),
@@ -829,7 +835,12 @@ impl Viewer {
     /// a slider drag should. Throws for an unknown name or a non-finite
     /// value, changing nothing.
     #[wasm_bindgen(js_name = setAngle)]
-    pub fn set_angle(&mut self, name: &str, radians: f64) -> Result<f32, JsValue> {
+    pub fn set_angle(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        radians: f64,
+    ) -> Result<f32, JsValue> {
+        let name = &string_arg(&name, "the DOF name")?;
         let i = DOFS
             .iter()
             .position(|d| d.name == name)
@@ -848,7 +859,12 @@ impl Viewer {
     /// Moves to a preset, animated over `seconds` (default 0.45; 0 jumps).
     /// One undo step. Throws for an unknown name.
     #[wasm_bindgen(js_name = setPreset)]
-    pub fn set_preset(&mut self, name: &str, seconds: Option<f64>) -> Result<(), JsValue> {
+    pub fn set_preset(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        seconds: Option<f64>,
+    ) -> Result<(), JsValue> {
+        let name = &string_arg(&name, "the preset name")?;
         let seconds = seconds.unwrap_or(PRESET_SECONDS);
         if !seconds.is_finite() || seconds < 0.0 {
             return Err(js_error(&format!("seconds must be a number ≥ 0, not {seconds}")));
@@ -885,7 +901,8 @@ impl Viewer {
     /// Restores a state string from `Hand.encodeState` (pose and palm
     /// lines) as one undo step. Throws, changing nothing, for a bad string.
     #[wasm_bindgen(js_name = setState)]
-    pub fn set_state(&mut self, state: &str) -> Result<(), JsValue> {
+    pub fn set_state(&mut self, #[wasm_bindgen(unchecked_param_type = "string")] state: JsValue) -> Result<(), JsValue> {
+        let state = &string_arg(&state, "the state string")?;
         self.with(|s| {
             s.tween = None;
             s.shared
@@ -1024,8 +1041,21 @@ impl Viewer {
     /// (an edit, an animation step, a change made through the `Hand`);
     /// `null` stops it. The callback may read and change the hand.
     #[wasm_bindgen(js_name = onChange)]
-    pub fn on_change(&mut self, callback: Option<js_sys::Function>) {
+    pub fn on_change(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "((change: ViewerChange) => void) | null")] callback: JsValue,
+    ) -> Result<(), JsValue> {
+        let callback = if callback.is_null() || callback.is_undefined() {
+            None
+        } else {
+            Some(
+                callback
+                    .dyn_into::<js_sys::Function>()
+                    .map_err(|_| js_error("onChange takes a function, or null to stop"))?,
+            )
+        };
         self.state.borrow_mut().on_change = callback;
+        Ok(())
     }
 
     /// Milliseconds the last `update()` of the hand took.
@@ -1056,7 +1086,11 @@ impl Viewer {
     /// Where a joint handle shows on the canvas, `[x, y]` in CSS pixels
     /// from its top-left corner, as last drawn. Throws for an unknown name.
     #[wasm_bindgen(js_name = handlePosition)]
-    pub fn handle_position(&self, name: &str) -> Result<Option<Vec<f32>>, JsValue> {
+    pub fn handle_position(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<Option<Vec<f32>>, JsValue> {
+        let name = &string_arg(&name, "the handle name")?;
         let s = self.state.borrow();
         let i = s
             .handles
