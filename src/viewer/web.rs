@@ -45,8 +45,10 @@ extern "C" {
 const BALL_RADIUS: f32 = 0.035;
 /// Gap between the ball and the open palm before the grasp.
 const BALL_GAP: f32 = 0.004;
-/// How near (CSS px) the pointer must come to a handle to take it.
+/// How near (CSS px) a mouse or pen must come to a handle to take it.
 const HANDLE_REACH: f32 = 14.0;
+/// The same for a finger, which covers what it points at.
+const HANDLE_REACH_TOUCH: f32 = 26.0;
 /// A stroke shorter than this in `(u, v)` is a click (erase).
 const MIN_STROKE: f32 = 0.03;
 /// Erasing: how near (in `(u, v)`) a click must fall to a line.
@@ -266,7 +268,7 @@ impl State {
     }
 
     /// The handle under a point, nearest to the eye among those in reach.
-    fn pick_handle(&self, at: Vec2) -> Option<usize> {
+    fn pick_handle(&self, at: Vec2, reach: f32) -> Option<usize> {
         if !self.shown.get("handles").unwrap_or(false) || self.mode != Mode::Pose {
             return None;
         }
@@ -275,7 +277,7 @@ impl State {
         for i in 0..self.handles.len() {
             if let Some(px) = self.handle_px(i, &view) {
                 let d = (px - at).length();
-                if d <= HANDLE_REACH && best.is_none_or(|(bd, _)| d < bd) {
+                if d <= reach && best.is_none_or(|(bd, _)| d < bd) {
                     best = Some((d, i));
                 }
             }
@@ -345,7 +347,8 @@ impl State {
         if button != 0 {
             return;
         }
-        if let Some(h) = self.pick_handle(at) {
+        let reach = if ev.pointer_type() == "touch" { HANDLE_REACH_TOUCH } else { HANDLE_REACH };
+        if let Some(h) = self.pick_handle(at, reach) {
             self.tween = None;
             let view = self.view();
             let frame = {
@@ -378,7 +381,7 @@ impl State {
         match self.gesture.clone() {
             Gesture::None => {
                 if ev.pointer_type() != "touch" {
-                    let h = self.pick_handle(at);
+                    let h = self.pick_handle(at, HANDLE_REACH);
                     self.set_hover(h);
                 }
             }

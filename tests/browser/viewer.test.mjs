@@ -1,0 +1,550 @@
+// The demo page's Viewer in headless Chromium: it loads with no errors and
+// draws a hand; redraws only when something changed; hovering a joint
+// handle highlights it and dragging it bends the joint (undo, redo);
+// presets animate to the hand's own preset pose, also when clicked in a
+// hurry; orbit, zoom and reset move the camera; overlays draw and go away;
+// sketch mode draws and erases palm lines (clear, undo). Writes
+// docs/default-hand-{flat,fist}.png, docs/page-{fist,victory,overlays,sketch}.png.
+//
+//   node --test tests/browser/viewer.test.mjs      (after `npm run build`)
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { after, before, test } from 'node:test';
+import { DOCS, openPage } from './harness.mjs';
+
+const VIEWPORT = { width: 1100, height: 760 };
+
+let session;
+let page;
+let problems;
+
+before(async () => {
+  session = await openPage('', VIEWPORT);
+  ({ page, problems } = session);
+  await page.waitForFunction(() => window.__sweephand?.ready || window.__sweephand?.lastError, null, { timeout: 60_000 });
+});
+
+after(async () => {
+  await session?.close();
+});
+
+// ---- helpers ------------------------------------------------------------------
+
+const frames = () => page.evaluate(() => window.__sweephand.frames);
+const angle = (name) => page.evaluate((n) => window.__sweephand.hand.angle(n), name);
+const angles = () => page.evaluate(() => window.__sweephand.hand.dofNames().map((n) => window.__sweephand.hand.angle(n)));
+const lineCount = () => page.evaluate(() => window.__sweephand.hand.palmLines().length);
+
+/** Waits until no animation runs and no frame has been drawn for 300 ms. */
+async function settle() {
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
+  let last = await frames();
+  for (;;) {
+    await page.waitForTimeout(300);
+    const now = await frames();
+    if (now === last) return;
+    last = now;
+  }
+}
+
+/**
+ * Copies the canvas (the WebGL context keeps its drawing buffer) into the
+ * page under `key`, and returns what it shows: how many pixels differ
+ * strongly from the top-left corner (the backdrop), how many are skin
+ * (warm: red well above blue), and the skin's bounding box.
+ */
+async function grab(key) {
+  return page.evaluate((key) => {
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width;
+    t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    (window.__testPixels ??= {})[key] = d;
+    const corner = [d[0], d[1], d[2]];
+    let differ = 0;
+    let skin = 0;
+    const box = [t.width, t.height, -1, -1];
+    for (let i = 0, p = 0; i < d.length; i += 4, p++) {
+      const r = d[i], gg = d[i + 1], b = d[i + 2];
+      if (Math.abs(r - corner[0]) + Math.abs(gg - corner[1]) + Math.abs(b - corner[2]) > 60) differ++;
+      if (r - b > 28 && r >= gg && r > 40) {
+        skin++;
+        const x = p % t.width, y = (p / t.width) | 0;
+        box[0] = Math.min(box[0], x); box[1] = Math.min(box[1], y);
+        box[2] = Math.max(box[2], x); box[3] = Math.max(box[3], y);
+      }
+    }
+    const area = t.width * t.height;
+    return { w: t.width, h: t.height, corner, differ: differ / area, skin: skin / area, box };
+  }, key);
+}
+
+/** How many pixels differ by more than 8 in a channel between two grabs. */
+function diffPx(a, b) {
+  return page.evaluate(([a, b]) => {
+    const pa = window.__testPixels[a];
+    const pb = window.__testPixels[b];
+    if (pa.length !== pb.length) return Infinity;
+    let n = 0;
+    for (let i = 0; i < pa.length; i += 4) {
+      if (Math.abs(pa[i] - pb[i]) > 8 || Math.abs(pa[i + 1] - pb[i + 1]) > 8 || Math.abs(pa[i + 2] - pb[i + 2]) > 8) n++;
+    }
+    return n;
+  }, [a, b]);
+}
+
+/** The same, as a fraction of the canvas. */
+async function diff(a, b) {
+  const n = await diffPx(a, b);
+  const area = await page.evaluate((a) => window.__testPixels[a].length / 4, a);
+  return n / area;
+}
+
+function assertLooksLikeAHand(s, what) {
+  const msg = `${what}: ${JSON.stringify(s)}`;
+  assert.ok(s.differ > 0.05 && s.differ < 0.6, `${(s.differ * 100).toFixed(1)}% of the pixels differ from the backdrop: ${msg}`);
+  assert.ok(s.skin > 0.03 && s.skin < 0.6, `${(s.skin * 100).toFixed(1)}% of the pixels are skin: ${msg}`);
+  const cx = (s.box[0] + s.box[2]) / 2 / s.w;
+  const cy = (s.box[1] + s.box[3]) / 2 / s.h;
+  assert.ok(cx > 0.25 && cx < 0.75 && cy > 0.2 && cy < 0.8, `the hand is not in the middle: ${msg}`);
+  assert.ok((s.box[3] - s.box[1]) / s.h > 0.25, `the hand is small in the view: ${msg}`);
+  assert.ok(s.corner[2] >= s.corner[0], `the backdrop corner is warm: ${msg}`);
+}
+
+/** A point of the canvas (CSS px from its top-left) in page coordinates. */
+async function onPage([x, y]) {
+  const box = await page.getByTestId('canvas').boundingBox();
+  return [box.x + x, box.y + y];
+}
+
+const handleAt = async (name) => onPage(await page.evaluate((n) => Array.from(window.__sweephand.viewer.handlePosition(n)), name));
+
+async function palmAt(u, v) {
+  const p = await page.evaluate(([u, v]) => window.__sweephand.viewer.palmPosition(u, v), [u, v]);
+  assert.ok(p, `the palm point (${u}, ${v}) is off screen`);
+  return onPage(Array.from(p));
+}
+
+/** Presses at the first point, moves through the others in small steps, releases. */
+async function drag(points, { stepsPerLeg = 4, wait = 30 } = {}) {
+  await page.mouse.move(...points[0]);
+  await page.mouse.down();
+  for (let i = 1; i < points.length; i++) {
+    const [ax, ay] = points[i - 1];
+    const [bx, by] = points[i];
+    for (let k = 1; k <= stepsPerLeg; k++) {
+      await page.mouse.move(ax + ((bx - ax) * k) / stepsPerLeg, ay + ((by - ay) * k) / stepsPerLeg);
+      await page.waitForTimeout(wait);
+    }
+  }
+  await page.mouse.up();
+}
+
+async function clickPreset(name) {
+  const t0 = Date.now();
+  await page.getByTestId(`preset-${name}`).click();
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
+  const ms = Date.now() - t0;
+  await settle();
+  return ms;
+}
+
+/** The angles of `preset` on a fresh built-in hand like the page's (7,500 vertices). */
+function referencePreset(preset) {
+  return page.evaluate((preset) => {
+    const s = window.__sweephand;
+    const H = s.hand.constructor;
+    const h = H.default({ side: s.hand.side, resolution: 7500 });
+    h.setPreset(preset);
+    const out = h.dofNames().map((n) => h.angle(n));
+    h.free();
+    return out;
+  }, preset);
+}
+
+function assertAnglesEqual(actual, expected, what) {
+  assert.equal(actual.length, expected.length);
+  const worst = Math.max(...actual.map((a, i) => Math.abs(a - expected[i])));
+  assert.ok(worst < 1e-5, `${what}: angles differ by up to ${worst} rad`);
+}
+
+function assertNoProblems() {
+  assert.deepEqual(problems, [], 'the page logged errors');
+}
+
+const shotView = (name) => page.locator('#view').screenshot({ path: join(DOCS, name) });
+const shotPage = (name) => page.screenshot({ path: join(DOCS, name) });
+
+// ---- tests --------------------------------------------------------------------
+
+test('the page loads with no errors and draws a hand', { timeout: 60_000 }, async () => {
+  const s = await page.evaluate(() => {
+    const st = window.__sweephand;
+    return {
+      ready: st.ready,
+      lastError: st.lastError,
+      frames: st.frames,
+      side: st.hand.side,
+      vertexCount: st.hand.vertexCount,
+      shared: st.viewer.hand.encodeState() === st.hand.encodeState(),
+      mode: st.viewer.mode,
+      overlays: st.viewer.constructor.overlayNames(),
+      on: st.viewer.constructor.overlayNames().filter((n) => st.viewer.overlay(n)),
+      handles: st.viewer.constructor.handleNames().length,
+      presets: st.hand.presetNames(),
+    };
+  });
+  assert.equal(s.lastError, null, `the page reported: ${s.lastError}`);
+  assert.equal(s.ready, true);
+  assert.ok(s.frames >= 1);
+  assert.equal(s.side, 'right');
+  assert.equal(s.vertexCount, 7272);
+  assert.equal(s.shared, true, 'viewer.hand is the page hand');
+  assert.equal(s.mode, 'pose');
+  assert.deepEqual(s.overlays, ['handles', 'skeleton', 'sweeps', 'palm', 'spheres', 'planes', 'contacts', 'lines']);
+  assert.deepEqual(s.on, ['handles'], 'only the handles show at first');
+  assert.equal(s.handles, 17);
+  assert.equal(await page.getByTestId('vertex-count').textContent(), '7,272');
+  assert.match(await page.getByTestId('status').textContent(), /7,272 vertices · 14,540 triangles · right hand \(default\) · 0 contacts · update\(\) \d+\.\d\d ms/);
+  assert.equal(await page.getByTestId('error').isHidden(), true);
+  assert.equal(await page.getByTestId('loading').isHidden(), true);
+  for (const p of s.presets) assert.equal(await page.getByTestId(`preset-${p}`).isVisible(), true, `no button for ${p}`);
+  assert.equal(await page.getByTestId('preset-rest').getAttribute('aria-pressed'), 'true');
+  assertLooksLikeAHand(await grab('start'), 'the default hand at rest');
+  assertNoProblems();
+});
+
+test('the viewer redraws only when something changed', { timeout: 30_000 }, async () => {
+  await settle();
+  const n = await frames();
+  await page.waitForTimeout(1000);
+  assert.equal(await frames(), n, 'frames were drawn over 1 s while nothing changed');
+  // A change through the hand shows by itself, once.
+  await page.evaluate(() => window.__sweephand.hand.setAngle('middle.pip.flex', 0.8));
+  await page.waitForFunction((n) => window.__sweephand.frames > n, n, { timeout: 10_000 });
+  await settle();
+  const m = await frames();
+  assert.ok(m - n <= 2, `${m - n} frames for one change`);
+  await page.waitForTimeout(600);
+  assert.equal(await frames(), m, 'frames were drawn after the change was shown');
+  assert.equal(await page.getByTestId('slider-middle.pip.flex').evaluate((el) => el.nextElementSibling.textContent), '46°');
+  await page.evaluate(() => window.__sweephand.hand.setAngle('middle.pip.flex', 0));
+  await settle();
+  assertNoProblems();
+});
+
+test('hovering the index MCP handle highlights it; dragging it down bends the joint; undo and redo', { timeout: 60_000 }, async () => {
+  await settle();
+  const [x, y] = await handleAt('index.mcp');
+  await page.mouse.move(x - 60, y - 40);
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.hovered), undefined);
+  await grab('no-hover');
+  await page.mouse.move(x, y, { steps: 4 });
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.hovered), 'index.mcp');
+  assert.equal(await page.getByTestId('canvas').evaluate((c) => c.style.cursor), 'pointer');
+  await grab('hover');
+  const lit = await diffPx('no-hover', 'hover');
+  assert.ok(lit > 20 && lit < 3000, `the highlight changed ${lit} pixels`);
+
+  const before = await angles();
+  const flex0 = await angle('index.mcp.flex');
+  const undoable = await page.evaluate(() => window.__sweephand.viewer.canUndo);
+  await drag([[x, y], [x, y + 40], [x, y + 80]], { stepsPerLeg: 4, wait: 40 });
+  await settle();
+  const flex1 = await angle('index.mcp.flex');
+  assert.ok(flex1 > flex0 + 0.4, `index.mcp.flex went ${flex0} → ${flex1} rad`);
+  const bent = await angles();
+  const names = await page.evaluate(() => window.__sweephand.hand.dofNames());
+  const moved = names.filter((_, i) => Math.abs(bent[i] - before[i]) > 1e-6);
+  assert.ok(moved.every((n) => n.startsWith('index.mcp.')), `a drag of index.mcp moved ${moved}`);
+  await grab('bent');
+  assert.ok((await diff('hover', 'bent')) > 0.005, 'the bend shows');
+  assert.equal(await page.getByTestId('slider-index.mcp.flex').evaluate((el) => el.nextElementSibling.textContent), `${Math.round((flex1 * 180) / Math.PI)}°`);
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
+  assert.equal(undoable, false, 'nothing to undo before the drag');
+
+  // Ctrl+Z / Ctrl+Shift+Z (the page's keys for viewer.undo/redo).
+  await page.keyboard.press('Control+z');
+  await settle();
+  assertAnglesEqual(await angles(), before, 'undo');
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canRedo), true);
+  await page.keyboard.press('Control+Shift+z');
+  await settle();
+  assertAnglesEqual(await angles(), bent, 'redo');
+
+  await page.mouse.move(x - 60, y - 40, { steps: 3 });
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.hovered), undefined, 'the highlight goes with the pointer');
+  assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
+  assertNoProblems();
+});
+
+/** A fresh built-in hand at rest (no undo history), its index MCP bent by dragging its handle down 60 px. */
+async function dragIndexOfFreshHand() {
+  await page.evaluate(() => {
+    const s = window.__sweephand;
+    s.setHand(s.hand.constructor.default({ side: 'right', resolution: 7500 }), 'default');
+  });
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), false);
+  assert.equal(await page.getByTestId('undo').isDisabled(), true);
+  assert.equal(await page.getByTestId('preset-rest').getAttribute('aria-pressed'), 'true');
+  const before = await angles();
+  const [x, y] = await handleAt('index.mcp');
+  await drag([[x, y], [x, y + 60]], { stepsPerLeg: 5, wait: 40 });
+  await settle();
+  assert.ok((await angle('index.mcp.flex')) > 0.3);
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
+  return before;
+}
+
+test('after a joint drag the Undo button is enabled and undoes it', { timeout: 30_000 }, async () => {
+  const before = await dragIndexOfFreshHand();
+  assert.equal(await page.getByTestId('undo').isEnabled(), true, 'viewer.canUndo is true but the Undo button is disabled');
+  await page.getByTestId('undo').click();
+  await settle();
+  assertAnglesEqual(await angles(), before, 'the Undo button');
+  assertNoProblems();
+});
+
+test('after a joint drag no preset button shows pressed', { timeout: 30_000 }, async () => {
+  await dragIndexOfFreshHand();
+  // The pose is no longer the preset's (as after a slider edit).
+  assert.equal(await page.evaluate(() => window.__sweephand.preset), null, 'state.preset is still set after a drag');
+  assert.equal(await page.getByTestId('preset-rest').getAttribute('aria-pressed'), 'false', 'the rest button still shows pressed after a drag');
+  assertNoProblems();
+});
+
+test('presets animate to the hand\'s own preset pose; screenshots', { timeout: 60_000 }, async () => {
+  await page.mouse.move(5, 5);
+  const flat = await referencePreset('flat');
+  const fist = await referencePreset('fist');
+  const victory = await referencePreset('victory');
+
+  let ms = await clickPreset('flat');
+  assert.ok(ms < 2000, `the flat animation took ${ms} ms`);
+  assertAnglesEqual(await angles(), flat, 'flat');
+  assert.equal(await page.getByTestId('preset-flat').getAttribute('aria-pressed'), 'true');
+  const sFlat = await grab('flat');
+  assertLooksLikeAHand(sFlat, 'flat');
+  await shotView('default-hand-flat.png');
+
+  const n = await frames();
+  const t0 = Date.now();
+  await page.getByTestId('preset-fist').click();
+  // Animated: in between, the index MCP is partly bent.
+  await page.waitForFunction(() => {
+    const a = window.__sweephand.hand.angle('index.mcp.flex');
+    return window.__sweephand.viewer.animating && a > 0.05;
+  }, null, { timeout: 5_000, polling: 10 });
+  const mid = await angle('index.mcp.flex');
+  const target = fist[(await page.evaluate(() => window.__sweephand.hand.dofNames())).indexOf('index.mcp.flex')];
+  assert.ok(mid < target - 0.01, `mid-animation index.mcp.flex ${mid} (fist: ${target})`);
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
+  ms = Date.now() - t0;
+  assert.ok(ms < 2000, `the fist animation took ${ms} ms`);
+  await settle();
+  assert.ok((await frames()) - n >= 3, 'the fist was shown in several frames');
+  assertAnglesEqual(await angles(), fist, 'fist');
+  assert.ok((await angle('index.mcp.flex')) > 1, 'a fist bends the index MCP by more than 1 rad');
+  const sFist = await grab('fist');
+  assertLooksLikeAHand(sFist, 'fist');
+  assert.ok(sFist.skin < sFlat.skin, `the fist (${sFist.skin}) is not smaller than flat (${sFlat.skin})`);
+  assert.ok((await diff('flat', 'fist')) > 0.02, 'flat and fist look alike');
+  await shotView('default-hand-fist.png');
+  await shotPage('page-fist.png');
+
+  await clickPreset('victory');
+  assertAnglesEqual(await angles(), victory, 'victory');
+  assert.equal(await page.getByTestId('preset-victory').getAttribute('aria-pressed'), 'true');
+  assert.equal(await page.getByTestId('preset-fist').getAttribute('aria-pressed'), 'false');
+  await grab('victory');
+  assert.ok((await diff('fist', 'victory')) > 0.01, 'fist and victory look alike');
+  await shotPage('page-victory.png');
+
+  // Undo goes back through the presets.
+  await page.keyboard.press('Control+z');
+  await settle();
+  assertAnglesEqual(await angles(), fist, 'undo after victory');
+  await page.keyboard.press('Control+Shift+z');
+  await settle();
+  assertAnglesEqual(await angles(), victory, 'redo to victory');
+  assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
+  assertNoProblems();
+});
+
+test('preset clicks in a hurry end in the last one', { timeout: 30_000 }, async () => {
+  const ok = await referencePreset('ok');
+  await clickPreset('rest');
+  const t0 = Date.now();
+  await page.getByTestId('preset-fist').click();
+  await page.getByTestId('preset-victory').click();
+  await page.getByTestId('preset-ok').click();
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
+  const ms = Date.now() - t0;
+  assert.ok(ms < 2000, `still animating after ${ms} ms`);
+  await settle();
+  assertAnglesEqual(await angles(), ok, 'after fist, victory, ok');
+  assert.equal(await page.evaluate(() => window.__sweephand.preset), 'ok');
+  const pressed = await page.getByTestId('presets').locator('button[aria-pressed=true]').allTextContents();
+  assert.deepEqual(pressed, ['ok']);
+  assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
+  assert.equal(await page.getByTestId('error').isHidden(), true);
+  assertNoProblems();
+});
+
+test('orbit, zoom and reset view move the camera, not the hand', { timeout: 60_000 }, async () => {
+  await clickPreset('flat');
+  await page.evaluate(() => window.__sweephand.viewer.resetView());
+  await settle();
+  const pose = await angles();
+  const before = await grab('home');
+  // From the backdrop (no handle there), to the right and a little down.
+  const [x0, y0] = await onPage([30, 30]);
+  await drag([[x0, y0], [x0 + 120, y0 + 20], [x0 + 240, y0 + 40]]);
+  await settle();
+  await grab('orbited');
+  assert.ok((await diff('home', 'orbited')) > 0.02, 'an orbit drag did not change the view');
+  assertAnglesEqual(await angles(), pose, 'an orbit drag');
+
+  const [cx, cy] = await onPage([before.w / 2, before.h / 2]);
+  await page.mouse.move(cx, cy);
+  await page.mouse.wheel(0, -400);
+  await settle();
+  const zoomed = await grab('zoomed');
+  assert.ok(zoomed.skin > before.skin * 1.3, `zooming in: skin ${before.skin} → ${zoomed.skin}`);
+
+  await page.getByTestId('reset-view').click();
+  await settle();
+  await grab('reset');
+  assert.equal(await diff('home', 'reset'), 0, 'Reset view did not give the framed view back');
+
+  // A double-click resets too.
+  await drag([[x0, y0], [x0 + 100, y0]]);
+  await settle();
+  await page.mouse.dblclick(x0, y0);
+  await settle();
+  await grab('dblclick');
+  assert.equal(await diff('home', 'dblclick'), 0, 'a double-click did not reset the view');
+  assertNoProblems();
+});
+
+test('the skeleton, sweeps and palm-surface overlays draw, and go away', { timeout: 60_000 }, async () => {
+  await clickPreset('relaxed');
+  await grab('plain');
+  for (const name of ['skeleton', 'sweeps', 'palm']) {
+    await page.getByTestId(`overlay-${name}`).check();
+  }
+  await settle();
+  const on = await page.evaluate(() => window.__sweephand.viewer.constructor.overlayNames().filter((n) => window.__sweephand.viewer.overlay(n)));
+  assert.deepEqual(on, ['handles', 'skeleton', 'sweeps', 'palm']);
+  const shown = await grab('overlays');
+  const changed = await diff('plain', 'overlays');
+  assert.ok(changed > 0.03, `the overlays changed ${(changed * 100).toFixed(2)}% of the pixels`);
+  // Drawn through the skin: blue sweeps and the violet palm surface show.
+  const colours = await page.evaluate(() => {
+    const d = window.__testPixels.overlays;
+    let blue = 0, violet = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const r = d[i], g = d[i + 1], b = d[i + 2];
+      if (b > 150 && b - r > 80 && g > 80) blue++;
+      if (b > 120 && r > 70 && b - g > 60 && r - g > 10) violet++;
+    }
+    return { blue, violet };
+  });
+  assert.ok(colours.blue > 300 && colours.violet > 300, `overlay colours ${JSON.stringify(colours)}`);
+  assert.ok(shown.skin > 0.02);
+  await shotPage('page-overlays.png');
+  for (const name of ['skeleton', 'sweeps', 'palm']) {
+    await page.getByTestId(`overlay-${name}`).uncheck();
+  }
+  await settle();
+  await grab('plain-again');
+  assert.equal(await diff('plain', 'plain-again'), 0, 'the overlays left something behind');
+  assertNoProblems();
+});
+
+test('sketch mode: a stroke adds a palm line, a click erases it; Clear lines; undo', { timeout: 90_000 }, async () => {
+  await clickPreset('flat');
+  await grab('before-sketch');
+  await page.getByTestId('mode-sketch').click();
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.mode), 'sketch');
+  assert.equal(await page.getByTestId('mode-sketch').getAttribute('aria-pressed'), 'true');
+  assert.equal(await page.getByTestId('mode-pose').getAttribute('aria-pressed'), 'false');
+  await grab('facing');
+  assert.ok((await diff('before-sketch', 'facing')) > 0.02, 'sketch mode did not turn the camera to the palm');
+  const lines0 = await lineCount();
+  assert.equal(lines0, 3, 'the default creases');
+
+  // A stroke across the palm, from near the wrist on the thumb side to the little-finger side.
+  const stroke = [];
+  for (const [u, v] of [[0.3, 0.2], [0.38, 0.38], [0.45, 0.55], [0.5, 0.72]]) stroke.push(await palmAt(u, v));
+  await drag(stroke);
+  await settle();
+  assert.equal(await lineCount(), lines0 + 1, 'the stroke did not become a palm line');
+  const line = await page.evaluate(() => {
+    const l = window.__sweephand.hand.palmLines().at(-1);
+    return { id: l.id, uv: Array.from(l.uv) };
+  });
+  const first = line.uv.slice(0, 2);
+  const last = line.uv.slice(-2);
+  assert.ok(Math.hypot(first[0] - 0.3, first[1] - 0.2) < 0.05, `the line starts at ${first}`);
+  assert.ok(Math.hypot(last[0] - 0.5, last[1] - 0.72) < 0.05, `the line ends at ${last}`);
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
+  await page.mouse.move(5, 5);
+  await settle();
+  await grab('sketched');
+  const drawn = await diffPx('facing', 'sketched');
+  assert.ok(drawn > 150, `the new line changed ${drawn} pixels`);
+  await shotPage('page-sketch.png');
+
+  // A click (no movement) on the line erases it.
+  const k = 2 * Math.floor(line.uv.length / 4);
+  const [ex, ey] = await palmAt(line.uv[k], line.uv[k + 1]);
+  await page.mouse.click(ex, ey);
+  await settle();
+  let ids = await page.evaluate(() => window.__sweephand.hand.palmLines().map((l) => l.id));
+  assert.equal(ids.length, lines0, 'a click on the line did not erase it');
+  assert.ok(!ids.includes(line.id), 'a click erased another line');
+  // A click on bare palm erases nothing.
+  const [bx, by] = await palmAt(0.85, 0.5);
+  await page.mouse.click(bx, by);
+  await settle();
+  assert.equal(await lineCount(), lines0);
+
+  // Undo brings it back; Clear lines removes all; undo restores them.
+  await page.keyboard.press('Control+z');
+  await settle();
+  assert.equal(await lineCount(), lines0 + 1, 'undo did not bring the erased line back');
+  await page.getByTestId('clear-lines').click();
+  await settle();
+  assert.equal(await lineCount(), 0, 'Clear lines left lines');
+  await grab('cleared');
+  const cleared = await diffPx('sketched', 'cleared');
+  assert.ok(cleared > 400, `clearing the lines changed ${cleared} pixels`);
+  await page.getByTestId('undo').click();
+  await settle();
+  assert.equal(await lineCount(), lines0 + 1, 'undo did not restore the lines');
+
+  // Dragging off the palm turns the view; back in pose mode the handles work again.
+  const [ox, oy] = await onPage([30, 30]);
+  await grab('before-orbit');
+  await drag([[ox, oy], [ox + 80, oy + 10]]);
+  await settle();
+  assert.equal(await lineCount(), lines0 + 1, 'a drag off the palm drew a line');
+  await grab('after-orbit');
+  assert.ok((await diff('before-orbit', 'after-orbit')) > 0.01, 'a drag off the palm did not orbit');
+  await page.getByTestId('mode-pose').click();
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.mode), 'pose');
+  await page.getByTestId('clear-lines').click();
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
+  assertNoProblems();
+});
