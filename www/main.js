@@ -272,6 +272,17 @@ function setBall(on) {
   }
 }
 
+const METHODS = ['sweep', 'lbs', 'dqs'];
+let method = 'sweep';
+
+/** The sweeps, or a skinning baseline for comparison. */
+function setMethod(name) {
+  if (!METHODS.includes(name)) throw new Error(`unknown method ${JSON.stringify(name)}`);
+  state.hand.setMethod(name);
+  method = name;
+  for (const b of document.querySelectorAll('[data-method]')) b.setAttribute('aria-pressed', String(b.dataset.method === name));
+}
+
 function setMode(mode) {
   state.viewer.mode = mode;
   $('mode-pose').setAttribute('aria-pressed', String(mode === 'pose'));
@@ -294,6 +305,7 @@ function setHand(hand, source) {
     const want = document.querySelector(`[data-option="${name}"]`)?.checked ?? true;
     hand.setOption(name, want);
   }
+  hand.setMethod(method);
   if (state.viewer) {
     state.viewer.setHand(hand);
   } else {
@@ -427,6 +439,9 @@ for (const box of document.querySelectorAll('[data-overlay]')) {
 for (const box of document.querySelectorAll('[data-option]')) {
   box.addEventListener('change', () => run(() => setOption(box.dataset.option, box.checked)));
 }
+for (const b of document.querySelectorAll('[data-method]')) {
+  b.addEventListener('click', () => run(() => setMethod(b.dataset.method)));
+}
 $('ball').addEventListener('change', (ev) => run(() => setBall(ev.target.checked)));
 $('reset-view').addEventListener('click', () => state.viewer?.resetView());
 
@@ -484,7 +499,7 @@ async function start() {
   await run(() => restoreFragment());
   setMode('pose');
   // Test hooks, as the controls do it.
-  Object.assign(state, { setOverlay, setBall, setOption, setMode, applyPreset, setHand: (h, s) => setHand(h, s ?? 'script') });
+  Object.assign(state, { setOverlay, setBall, setOption, setMode, setMethod, applyPreset, setHand: (h, s) => setHand(h, s ?? 'script') });
   await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
   setLoading(null);
   state.ready = true;

@@ -598,6 +598,33 @@ impl JsHand {
         self.hand_mut().set_option(name, v).map_err(js_err)
     }
 
+    /// Switches how the skin follows the skeleton: `'sweep'` (the paper:
+    /// control sweeps, the palm surface, folding and collisions; the
+    /// default), or the baselines `'lbs'` (linear blend skinning) and
+    /// `'dqs'` (dual quaternion skinning), driven by the same skeleton and
+    /// pose, with the file's skin weights for an imported hand that has
+    /// them and weights derived from the sweep binding otherwise. The
+    /// baselines still report contacts but move no skin out of them. Takes
+    /// effect at the next `update()`. Throws for another name.
+    #[wasm_bindgen(js_name = setMethod)]
+    pub fn set_method(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "'sweep' | 'lbs' | 'dqs'")] name: JsValue,
+    ) -> Result<(), JsError> {
+        let name = &string_arg(&name, "the method")?;
+        let m = crate::hand::skinning::Method::parse(name).ok_or_else(|| {
+            JsError::new(&format!("method must be 'sweep', 'lbs' or 'dqs', not {name:?}"))
+        })?;
+        self.hand_mut().set_method(m);
+        Ok(())
+    }
+
+    /// `'sweep'`, `'lbs'` or `'dqs'` (see `setMethod`).
+    #[wasm_bindgen(getter, unchecked_return_type = "'sweep' | 'lbs' | 'dqs'")]
+    pub fn method(&self) -> String {
+        self.hand().method().name().to_string()
+    }
+
     /// The value of an option (see `setOption`); booleans read as 0 or 1.
     #[wasm_bindgen(js_name = getOption)]
     pub fn get_option(

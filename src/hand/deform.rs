@@ -20,6 +20,7 @@ use super::gltf_import;
 use super::mesh::{compute_normals, Mesh, WeldMap};
 use super::palm::{self, Palm, PalmLine};
 use super::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
+use super::skinning::{Method, Skinning};
 use super::sweep::Sweep;
 use crate::geom::Frame;
 
@@ -78,6 +79,9 @@ pub struct Hand {
     folding: Folding,
     collisions: Collisions,
     options: Options,
+    /// Sweeps (the paper) or a skinning baseline.
+    method: Method,
+    skinning: Skinning,
     /// Ids of the default creases this hand was made with (still there
     /// unless removed).
     creases: Vec<u32>,
@@ -164,7 +168,10 @@ impl Hand {
             &palm,
             Settings::default(),
         )?;
+        let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &sweeps, n);
         let mut hand = Hand {
+            method: Method::Sweep,
+            skinning,
             palm,
             folding,
             collisions,
@@ -377,6 +384,24 @@ impl Hand {
         }
         self.angles = pose;
         Ok(())
+    }
+
+    /// How the skin follows the skeleton.
+    #[must_use]
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// Switches between the sweeps and the LBS and DQS baselines. Takes
+    /// effect at the next update.
+    pub fn set_method(&mut self, method: Method) {
+        self.method = method;
+    }
+
+    /// The LBS/DQS weights and motions.
+    #[must_use]
+    pub fn skinning(&self) -> &Skinning {
+        &self.skinning
     }
 
     /// The pipeline's switches.
@@ -635,6 +660,10 @@ impl Hand {
         for s in &mut self.sweeps {
             s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
         }
+        if self.method != Method::Sweep {
+            self.skin();
+            return;
+        }
         binding::reconstruct(&self.bindings, &self.sweeps, &mut self.deformed);
         if self.options.palm_surface {
             self.palm.update(
@@ -657,6 +686,26 @@ impl Hand {
         if respond {
             self.collisions.respond(&mut self.deformed);
         }
+        self.finish_update();
+    }
+
+    /// The LBS or DQS baseline: the skin follows the bones alone; contacts
+    /// are found (for comparison) but nothing responds to them.
+    fn skin(&mut self) {
+        self.skinning.pose(&self.rig, &self.frames);
+        if self.method == Method::Lbs {
+            self.skinning.lbs(&self.rest.positions, &mut self.deformed);
+        } else {
+            self.skinning.dqs(&self.rest.positions, &mut self.deformed);
+        }
+        self.palm.track(&self.deformed);
+        self.collisions
+            .detect(&self.angles, &self.sweeps, &self.palm, false);
+        self.finish_update();
+    }
+
+    /// Positions, normals and joints out of the deformed skin.
+    fn finish_update(&mut self) {
         for (o, p) in self.positions.chunks_exact_mut(3).zip(&self.deformed) {
             o.copy_from_slice(&p.to_array());
         }

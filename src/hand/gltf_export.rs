@@ -4,10 +4,11 @@
 //! had them, its texture coordinates. Skinned, it also carries the 25-joint
 //! skeleton (WebXR joint names, rooted at the wrist), posed as the hand is,
 //! with that pose as the bind pose, and four joint weights a vertex derived
-//! from the sweep binding: each of a vertex's sweep weights goes to the bone
-//! of that digit its `t` falls on (the wrist short of the CMC), the four
-//! largest kept and normalised. Blender or three.js can then keep posing
-//! it with linear blend skinning.
+//! from the sweep binding (the LBS/DQS baselines' weights,
+//! [`super::skinning::derived_weights`]: each sweep weight goes to the bone
+//! its `t` falls on, blended smoothly across joints, the four largest kept
+//! and normalised). Blender or three.js can then keep posing it with linear
+//! blend skinning.
 
 use glam::{Mat4, Vec3};
 
@@ -78,46 +79,13 @@ fn parent(j: JointId) -> Option<JointId> {
     None
 }
 
-/// Four joints and weights a vertex (see the module docs).
+/// Four joints and weights a vertex (see the module docs), flat.
 fn skin_weights(hand: &Hand) -> (Vec<u8>, Vec<f32>) {
-    let n = hand.vertex_count();
-    let b = hand.bindings();
-    let mut joints = Vec::with_capacity(4 * n);
-    let mut weights = Vec::with_capacity(4 * n);
-    for v in 0..n {
-        let mut acc = [0.0f32; JOINT_COUNT];
-        for item in b.of(v) {
-            let d = Digit::ALL[item.sweep as usize];
-            let s = &hand.sweeps()[d.index()];
-            let js = d.joints();
-            let t = item.t();
-            let joint = if t < s.joint_param(0) {
-                JointId::Wrist
-            } else {
-                let mut k = 0;
-                while k + 2 < js.len() && t >= s.joint_param(k + 1) {
-                    k += 1;
-                }
-                js[k]
-            };
-            acc[joint.index()] += item.weight;
-        }
-        let mut order: Vec<usize> = (0..JOINT_COUNT).collect();
-        order.sort_by(|&a, &b| acc[b].total_cmp(&acc[a]).then(a.cmp(&b)));
-        let top = &order[..4];
-        let sum: f32 = top.iter().map(|&j| acc[j]).sum();
-        for &j in top {
-            // Unused slots hold joint 0 with weight 0, as glTF asks.
-            let w = if sum > 0.0 { acc[j] / sum } else { 0.0 };
-            joints.push(if w > 0.0 { j as u8 } else { 0 });
-            weights.push(w);
-        }
-        if sum <= 0.0 {
-            joints[4 * v] = JointId::Wrist.index() as u8;
-            weights[4 * v] = 1.0;
-        }
-    }
-    (joints, weights)
+    let w = super::skinning::derived_weights(hand.bindings(), hand.sweeps(), hand.vertex_count());
+    (
+        w.joints.iter().flatten().copied().collect(),
+        w.weights.iter().flatten().copied().collect(),
+    )
 }
 
 /// The posed hand as a `.glb`; `skinned` adds the skeleton and weights.

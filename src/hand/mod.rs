@@ -32,6 +32,7 @@ pub mod gltf_import;
 pub mod mesh;
 pub mod palm;
 pub mod skeleton;
+pub mod skinning;
 pub mod state;
 pub mod sweep;
 #[cfg(test)]
