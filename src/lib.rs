@@ -22,6 +22,7 @@
 
 pub mod geom;
 pub mod hand;
+pub mod quality;
 pub mod viewer;
 
 #[cfg(target_arch = "wasm32")]

@@ -657,6 +657,37 @@ impl Hand {
     pub fn update(&mut self) {
         self.rig
             .pose(&self.angles, &mut self.frames, &mut self.joints);
+        self.deform();
+    }
+
+    /// [`Hand::update`] with bone `bone` (and the bones below it) turned by
+    /// `angle` radians about its own axis, past any limit: the twist test
+    /// of the quality metrics (no DOF twists a phalanx; this shows what each
+    /// method does to a twisted limb).
+    pub fn update_twisted(&mut self, bone: usize, angle: f32) {
+        self.rig
+            .pose(&self.angles, &mut self.frames, &mut self.joints);
+        if bone < BONE_COUNT && angle.is_finite() {
+            let base = self.frames[bone];
+            let turn = glam::Quat::from_axis_angle(base.y_axis(), angle);
+            let digit = self.rig.bones[bone].digit;
+            for b in bone..BONE_COUNT {
+                let spec = self.rig.bones[b];
+                if spec.digit != digit {
+                    break;
+                }
+                let f = &mut self.frames[b];
+                f.rotation = (turn * f.rotation).normalize();
+                f.origin = base.origin + turn * (f.origin - base.origin);
+                let end = spec.end.index();
+                self.joints[end] = base.origin + turn * (self.joints[end] - base.origin);
+            }
+        }
+        self.deform();
+    }
+
+    /// Everything after the skeleton, from `frames` and `joints`.
+    fn deform(&mut self) {
         for s in &mut self.sweeps {
             s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
         }

@@ -1,0 +1,97 @@
+//! The quality evaluation (`src/quality`): every method × preset × metric
+//! for the default hand and the WebXR hand, and the twist tests, as JSON on
+//! stdout. `npm run evaluate` turns it into `docs/quality.md`.
+//!
+//! Run: `cargo run --release --example evaluate [-- --quick]` (`--quick`:
+//! the fist only, twists at 0°, 90° and 180°).
+
+use std::fmt::Write;
+
+use sweephand::hand::skinning::Method;
+use sweephand::hand::{Hand, Side};
+use sweephand::quality::{edge_stretch, intersect, twist_tests, PalmFlesh, Regions, TwistGauge};
+
+const PRESETS: [&str; 8] = ["flat", "relaxed", "fist", "victory", "point", "ok", "pinch", "thumbs-up"];
+
+fn hands() -> Vec<(&'static str, Hand)> {
+    let webxr = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/hands/webxr-generic-hand-right.glb"
+    ))
+    .expect("the WebXR hand in ../shared/hands/");
+    vec![
+        ("default", Hand::default_hand(Side::Right, 7500).expect("default hand")),
+        ("webxr", Hand::from_glb(&webxr).expect("WebXR hand")),
+    ]
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let presets: &[&str] = if quick { &["fist"] } else { &PRESETS };
+    let angles: Vec<u32> = if quick { vec![0, 90, 180] } else { (0..=18).map(|k| k * 10).collect() };
+    let mut out = String::from("{\"hands\":[");
+    for (hi, (name, mut h)) in hands().into_iter().enumerate() {
+        let regions = Regions::new(&h);
+        let flesh = PalmFlesh::new(&h);
+        let rest = h.rest_mesh().positions.clone();
+        let canon = intersect::weld(&rest);
+        let names: Vec<String> = regions.regions.iter().map(|r| format!("\"{}\"", r.name)).collect();
+        let _ = write!(
+            out,
+            "{}{{\"name\":\"{name}\",\"vertices\":{},\"regions\":[{}],\"palmFleshMm\":{:.2},\"weightsFromFile\":{},\"methods\":[",
+            if hi > 0 { "," } else { "" },
+            h.vertex_count(),
+            names.join(","),
+            flesh.rest_depth() * 1e3,
+            h.skinning().from_file()
+        );
+        for (mi, m) in Method::ALL.into_iter().enumerate() {
+            h.set_method(m);
+            let _ = write!(out, "{}{{\"method\":\"{}\",\"poses\":[", if mi > 0 { "," } else { "" }, m.name());
+            for (pi, p) in presets.iter().enumerate() {
+                h.set_preset(p).expect("preset");
+                h.update();
+                let ratios = regions.ratios(h.deformed());
+                let pairs = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len();
+                let st = edge_stretch(&rest, h.deformed(), h.indices());
+                let crush = flesh.crush(h.deformed(), h.bone_frames());
+                let list: Vec<String> = ratios.iter().map(|r| format!("{r:.4}")).collect();
+                let _ = write!(
+                    out,
+                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"crushMm\":{:.2},\"pairs\":{pairs},\"stretch\":{:.3},\"stretchP99\":{:.3},\"shrink\":{:.3}}}",
+                    if pi > 0 { "," } else { "" },
+                    list.join(","),
+                    crush * 1e3,
+                    st.max,
+                    st.p99,
+                    st.min
+                );
+                eprintln!("{name} {} {p}: {pairs} pairs, crush {:.2} mm", m.name(), crush * 1e3);
+            }
+            out.push_str("],\"twist\":[");
+            h.set_preset("rest").expect("rest");
+            for (ti, (test, bone)) in twist_tests().into_iter().enumerate() {
+                let gauge = TwistGauge::new(&h, bone);
+                let series: Vec<String> = angles
+                    .iter()
+                    .map(|&deg| {
+                        h.update_twisted(bone, (deg as f32).to_radians());
+                        format!("{:.4}", gauge.ratio(h.deformed(), h.bone_frames()))
+                    })
+                    .collect();
+                let _ = write!(
+                    out,
+                    "{}{{\"test\":\"{test}\",\"slices\":{},\"degrees\":[{}],\"radius\":[{}]}}",
+                    if ti > 0 { "," } else { "" },
+                    gauge.slice_count(),
+                    angles.iter().map(u32::to_string).collect::<Vec<_>>().join(","),
+                    series.join(",")
+                );
+            }
+            out.push_str("]}");
+        }
+        out.push_str("]}");
+    }
+    out.push_str("]}");
+    println!("{out}");
+}
