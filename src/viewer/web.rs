@@ -1027,6 +1027,39 @@ impl Viewer {
         });
     }
 
+    /// Puts the camera: `yaw` around the vertical (radians; 0 looks at the
+    /// palm of an upright hand), `pitch` above the horizon (radians, −80° to
+    /// 85°), `zoom` the distance as a factor of the one that frames the hand
+    /// (0.2 to 6). Throws for a number that is not finite, changing nothing.
+    #[wasm_bindgen(js_name = setView)]
+    pub fn set_view(&mut self, yaw: f64, pitch: f64, zoom: f64) -> Result<(), JsValue> {
+        if !(yaw.is_finite() && pitch.is_finite() && zoom.is_finite() && zoom > 0.0) {
+            return Err(js_error(&format!(
+                "setView needs finite yaw and pitch (radians) and a zoom > 0, not {yaw}, {pitch}, {zoom}"
+            )));
+        }
+        self.with(|s| {
+            s.camera.yaw = yaw as f32;
+            s.camera.pitch = 0.0;
+            s.camera.orbit(0.0, pitch as f32);
+            s.camera.zoom = 1.0;
+            s.camera.zoom_by(zoom as f32);
+            s.draw_dirty = true;
+        });
+        Ok(())
+    }
+
+    /// The camera: `{ yaw, pitch, zoom }` (see `setView`).
+    #[wasm_bindgen(getter, unchecked_return_type = "{ yaw: number; pitch: number; zoom: number }")]
+    pub fn view(&self) -> JsValue {
+        let s = self.state.borrow();
+        let o = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&o, &"yaw".into(), &s.camera.yaw.into());
+        let _ = js_sys::Reflect::set(&o, &"pitch".into(), &s.camera.pitch.into());
+        let _ = js_sys::Reflect::set(&o, &"zoom".into(), &s.camera.zoom.into());
+        o.into()
+    }
+
     /// Turns the camera to face the palm (for sketching).
     #[wasm_bindgen(js_name = facePalm)]
     pub fn face_palm(&mut self) {
