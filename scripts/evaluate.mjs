@@ -189,7 +189,12 @@ function report(data, files) {
     if (files) {
       push('### Renders', '', `| pose | ${hand.methods.map((m) => METHOD_NAMES[m.method]).join(' | ')} |`, `| --- | ${hand.methods.map(() => '---').join(' | ')} |`);
       for (const pose of poses) {
-        push(`| ${pose} | ${hand.methods.map((m) => `![${pose}, ${m.method}](${files[`${hand.name}/${pose}/${m.method}`]})`).join(' | ')} |`);
+        const cell = (m) => {
+          const p = m.poses.find((x) => x.pose === pose);
+          const s = segStats(hand, p);
+          return `![${pose}, ${m.method}](${files[`${hand.name}/${pose}/${m.method}`]})<br>segments ${f2(s.lo)}–${f2(s.hi)} · ${p.pairs} pairs · crush ${f2(p.crushMm)} mm`;
+        };
+        push(`| ${pose} | ${hand.methods.map(cell).join(' | ')} |`);
       }
       push('');
     }
