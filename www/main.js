@@ -168,6 +168,7 @@ function buildSliders() {
         markPreset();
       }),
     );
+    input.addEventListener('change', () => state.viewer.commit()); // let go: the next drag is its own undo step
     row.append(label, input, out);
     group.append(row);
     sliders.set(name, { input, out });

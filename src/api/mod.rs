@@ -527,7 +527,15 @@ impl JsHand {
                 "not a finite number: angle {radians} for {name}"
             )));
         }
-        self.hand_mut().set_angle(name, radians as f32).map_err(js_err)
+        let before = self.hand().angle(name).map_err(js_err)?;
+        let set = self.shared.get_mut_quiet().set_angle(name, radians as f32).map_err(js_err)?;
+        // Setting what is already there changes nothing: no redraw, no
+        // onChange (a viewer's onChange that writes a slider's value back
+        // would otherwise loop).
+        if set != before {
+            self.shared.touch();
+        }
+        Ok(set)
     }
 
     /// `[min, max]` of a DOF, radians. Throws for an unknown name.

@@ -150,10 +150,10 @@ impl Camera {
         self.pitch = (self.pitch + d_pitch).clamp(MIN_PITCH, MAX_PITCH);
     }
 
-    /// Multiplies the distance, within 0.2…6.
+    /// Multiplies the distance, within 0.2…3.
     pub fn zoom_by(&mut self, factor: f32) {
         if factor.is_finite() && factor > 0.0 {
-            self.zoom = (self.zoom * factor).clamp(0.2, 6.0);
+            self.zoom = (self.zoom * factor).clamp(0.2, 3.0);
         }
     }
 

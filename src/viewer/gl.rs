@@ -184,7 +184,7 @@ impl Renderer {
         attrs.set_preserve_drawing_buffer(true);
         let gl: Gl = canvas
             .get_context_with_context_options("webgl2", &attrs)?
-            .ok_or_else(|| err("this browser has no WebGL2"))?
+            .ok_or_else(|| err("this canvas gives no WebGL2 context: it already has another kind (2d or webgl), or the browser has no WebGL2"))?
             .dyn_into()
             .map_err(|_| err("the canvas gave no WebGL2 context"))?;
         let p = |vs: &str, fs: &str| program(&gl, vs, fs).map_err(err);
@@ -282,6 +282,16 @@ impl Renderer {
             albedo: lin([0.86, 0.6, 0.47]),
             ball_albedo: lin([0.42, 0.58, 0.8]),
         })
+    }
+
+    /// Clears the canvas to the backdrop's colour, so nothing that looks
+    /// interactive stays on it. The context is kept, for a next viewer on
+    /// the same canvas.
+    pub fn blank(&self) {
+        let gl = &self.gl;
+        gl.viewport(0, 0, gl.drawing_buffer_width(), gl.drawing_buffer_height());
+        gl.clear_color(0.8, 0.83, 0.86, 1.0);
+        gl.clear(Gl::COLOR_BUFFER_BIT | Gl::DEPTH_BUFFER_BIT | Gl::STENCIL_BUFFER_BIT);
     }
 
     /// Whether the context is gone (the GPU was reset); nothing draws then.

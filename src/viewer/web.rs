@@ -28,10 +28,19 @@ const TS_VIEWER: &str = r#"
 /** Options for {@link Viewer}'s constructor. */
 export interface ViewerOptions {
   /** Overlays shown at first, by name (see {@link Viewer.overlayNames}); default `['handles']`. */
-  overlays?: string[];
+  overlays?: OverlayName[];
 }
 /** What changed, as {@link Viewer.onChange} reports it. */
 export type ViewerChange = 'hand';
+/** The overlays of {@link Viewer.setOverlay}. */
+export type OverlayName = 'handles' | 'skeleton' | 'sweeps' | 'palm' | 'spheres' | 'planes' | 'contacts' | 'lines';
+/** The joint handles of {@link Viewer.handlePosition}. */
+export type HandleName =
+  | 'thumb.cmc' | 'thumb.mcp' | 'thumb.ip'
+  | 'index.mcp' | 'index.pip' | 'index.dip'
+  | 'middle.mcp' | 'middle.pip' | 'middle.dip'
+  | 'ring.cmc' | 'ring.mcp' | 'ring.pip' | 'ring.dip'
+  | 'little.cmc' | 'little.mcp' | 'little.pip' | 'little.dip';
 "#;
 
 #[wasm_bindgen]
@@ -53,6 +62,37 @@ const HANDLE_REACH_TOUCH: f32 = 26.0;
 const MIN_STROKE: f32 = 0.03;
 /// Erasing: how near (in `(u, v)`) a click must fall to a line.
 const ERASE_REACH: f32 = 0.035;
+/// Set on a canvas while a viewer is attached to it.
+const CANVAS_MARK: &str = "data-sweephand-viewer";
+/// A pause (ms) after which the next `setAngle` of the same DOF starts a
+/// new undo step.
+const SLIDER_PAUSE_MS: f64 = 1000.0;
+
+/// A canvas that CSS does not size shows at its attribute size; the viewer
+/// changes the attributes (the drawing buffer), so it first fixes that size
+/// in the canvas' style, or the canvas would grow with every frame on a
+/// high-density screen.
+fn lock_attribute_size(canvas: &HtmlCanvasElement) {
+    let Some(style) = web_sys::window().and_then(|w| w.get_computed_style(canvas).ok().flatten()) else {
+        return;
+    };
+    let px = |name: &str| {
+        style
+            .get_property_value(name)
+            .ok()
+            .and_then(|v| v.trim_end_matches("px").parse::<f32>().ok())
+    };
+    let (Some(w), Some(h)) = (px("width"), px("height")) else { return };
+    let inline = canvas.style();
+    let unset = |name: &str| inline.get_property_value(name).map_or(true, |v| v.is_empty());
+    if (w - canvas.width() as f32).abs() < 0.5 && unset("width") {
+        let _ = inline.set_property("width", &format!("{w}px"));
+    }
+    if (h - canvas.height() as f32).abs() < 0.5 && unset("height") {
+        let _ = inline.set_property("height", &format!("{h}px"));
+    }
+}
+
 /// Seconds a preset takes to animate.
 const PRESET_SECONDS: f64 = 0.45;
 
@@ -133,7 +173,13 @@ struct State {
     /// (an undo step was recorded).
     notify: bool,
     size: Vec2,
+    /// Left and top padding of the canvas, CSS px.
+    pad: Vec2,
     pixel_ratio: f32,
+    /// The hand's revision when the history last saw it.
+    recorded: u64,
+    /// When `setAngle` last recorded (ms), to end a slider run after a pause.
+    last_slider: f64,
 }
 
 fn now_ms() -> f64 {
@@ -164,9 +210,28 @@ impl State {
         self.framed = false;
     }
 
+    /// The canvas' padding (left, top, right, bottom), CSS px.
+    fn padding(&self) -> [f32; 4] {
+        let Some(style) = web_sys::window().and_then(|w| w.get_computed_style(&self.canvas).ok().flatten()) else {
+            return [0.0; 4];
+        };
+        let px = |side: &str| {
+            style
+                .get_property_value(&format!("padding-{side}"))
+                .ok()
+                .and_then(|v| v.trim_end_matches("px").parse::<f32>().ok())
+                .unwrap_or(0.0)
+        };
+        [px("left"), px("top"), px("right"), px("bottom")]
+    }
+
+    /// The drawing buffer follows the canvas' content box (CSS size less
+    /// padding) times the device pixel ratio.
     fn measure(&mut self) {
-        let w = self.canvas.client_width().max(1) as f32;
-        let h = self.canvas.client_height().max(1) as f32;
+        let pad = self.padding();
+        self.pad = Vec2::new(pad[0], pad[1]);
+        let w = (self.canvas.client_width() as f32 - pad[0] - pad[2]).max(1.0);
+        let h = (self.canvas.client_height() as f32 - pad[1] - pad[3]).max(1.0);
         let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio()).clamp(0.5, 3.0) as f32;
         let (bw, bh) = ((w * dpr).round() as u32, (h * dpr).round() as u32);
         if self.canvas.width() != bw || self.canvas.height() != bh {
@@ -220,6 +285,13 @@ impl State {
             self.mesh_dirty = false;
             self.overlays_dirty = true;
             changed = true;
+            // A change made through the Hand, not the viewer, is an undo
+            // step of its own (nothing is recorded if the state is the same).
+            let editing = self.tween.is_some() || matches!(self.gesture, Gesture::Joint { .. });
+            if !editing && self.recorded != self.shared.revision() {
+                self.history.seal();
+                self.record(None);
+            }
         }
         if self.overlays_dirty {
             let hand = self.shared.get();
@@ -255,9 +327,11 @@ impl State {
         (again, changed || std::mem::take(&mut self.notify))
     }
 
+    /// A pointer's position in the content box, CSS px.
     fn local(&self, ev: &MouseEvent) -> Vec2 {
         let r = self.canvas.get_bounding_client_rect();
-        Vec2::new(ev.client_x() as f32 - r.left() as f32, ev.client_y() as f32 - r.top() as f32)
+        let border = Vec2::new(self.canvas.client_left() as f32, self.canvas.client_top() as f32);
+        Vec2::new(ev.client_x() as f32 - r.left() as f32, ev.client_y() as f32 - r.top() as f32) - border - self.pad
     }
 
     fn handle_px(&self, i: usize, view: &View) -> Option<Vec2> {
@@ -311,9 +385,18 @@ impl State {
         }
     }
 
+    /// Takes the ball away, keeping the pose (an edit lets go of it).
+    fn drop_ball(&mut self) {
+        if let Some(b) = self.ball.take() {
+            let _ = self.shared.get_mut().remove_object(b.id);
+        }
+    }
+
     fn record(&mut self, key: Option<usize>) {
         let hand = self.shared.get();
         self.history.record(&hand, key);
+        drop(hand);
+        self.recorded = self.shared.revision();
         self.notify = true;
     }
 
@@ -519,7 +602,10 @@ impl Drop for Viewer {
             }
         }
         self.sched.callback.borrow_mut().take();
-        let _ = self.state.borrow().canvas.style().remove_property("cursor");
+        let st = self.state.borrow();
+        let _ = st.canvas.style().remove_property("cursor");
+        let _ = st.canvas.remove_attribute(CANVAS_MARK);
+        st.renderer.blank();
     }
 }
 
@@ -550,6 +636,13 @@ fn overlay_names_of(options: &JsValue) -> Result<Option<Vec<String>>, JsValue> {
     Ok(Some(out))
 }
 
+/// A boolean argument, or an error naming what was given instead.
+fn bool_arg(v: &JsValue, what: &str) -> Result<bool, JsValue> {
+    v.as_bool().ok_or_else(|| {
+        js_error(&format!("{what} must be true or false, not {}", v.js_typeof().as_string().unwrap_or_default()))
+    })
+}
+
 fn unknown_overlay(name: &str) -> JsValue {
     js_error(&format!("unknown overlay {name:?}; overlays are {}", OVERLAY_NAMES.join(", ")))
 }
@@ -559,7 +652,24 @@ impl Viewer {
     /// Attaches to a canvas and shows `hand` (shared, not copied). Throws
     /// when the browser has no WebGL2 or an option is wrong.
     #[wasm_bindgen(constructor)]
-    pub fn new(canvas: HtmlCanvasElement, hand: &JsHand, options: Option<ViewerOptions>) -> Result<Viewer, JsValue> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
+        hand: &JsHand,
+        options: Option<ViewerOptions>,
+    ) -> Result<Viewer, JsValue> {
+        let canvas: HtmlCanvasElement = canvas.dyn_into().map_err(|v: JsValue| {
+            let what = if v.is_null() { "null".to_string() } else if v.is_undefined() { "undefined".to_string() } else {
+                js_sys::Reflect::get(&v, &"constructor".into())
+                    .ok()
+                    .and_then(|c| js_sys::Reflect::get(&c, &"name".into()).ok())
+                    .and_then(|n| n.as_string())
+                    .unwrap_or_else(|| v.js_typeof().as_string().unwrap_or_default())
+            };
+            js_error(&format!("new Viewer needs a <canvas> element, not {what}"))
+        })?;
+        if canvas.get_attribute(CANVAS_MARK).is_some() {
+            return Err(js_error("this canvas already has a Viewer: free() that one first"));
+        }
         let options: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         let mut shown = Shown::default();
         if let Some(names) = overlay_names_of(&options)? {
@@ -572,6 +682,8 @@ impl Viewer {
             }
         }
         let renderer = Renderer::new(&canvas)?;
+        let _ = canvas.set_attribute(CANVAS_MARK, "");
+        lock_attribute_size(&canvas);
         let shared = hand.shared().clone();
         let mut history = History::default();
         history.reset(&shared.get());
@@ -605,7 +717,10 @@ impl Viewer {
             on_change: None,
             notify: false,
             size: Vec2::ONE,
+            pad: Vec2::ZERO,
             pixel_ratio: 1.0,
+            recorded: 0,
+            last_slider: f64::NEG_INFINITY,
         };
         // The display frame comes from the posed joints, so pose first.
         shared.get_mut_quiet().update();
@@ -629,7 +744,10 @@ impl Viewer {
                     // Called with nothing borrowed: it may use the hand.
                     let cb = st.borrow().on_change.clone();
                     if let Some(cb) = cb {
-                        let _ = cb.call1(&JsValue::NULL, &JsValue::from_str("hand"));
+                        if let Err(e) = cb.call1(&JsValue::NULL, &JsValue::from_str("hand")) {
+                            // Not lost: shown where the page's errors go.
+                            web_sys::console::error_2(&"sweephand Viewer: the onChange callback threw".into(), &e);
+                        }
                     }
                 }
             }));
@@ -778,6 +896,7 @@ impl Viewer {
     /// points in red), `spheres` and `planes` (collision primitives),
     /// `contacts`, `lines` (the palm lines, always shown in sketch mode).
     #[wasm_bindgen(js_name = overlayNames)]
+    #[wasm_bindgen(unchecked_return_type = "OverlayName[]")]
     pub fn overlay_names() -> Vec<String> {
         OVERLAY_NAMES.iter().map(|s| s.to_string()).collect()
     }
@@ -786,10 +905,11 @@ impl Viewer {
     #[wasm_bindgen(js_name = setOverlay)]
     pub fn set_overlay(
         &mut self,
-        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
-        on: bool,
+        #[wasm_bindgen(unchecked_param_type = "OverlayName")] name: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "boolean")] on: JsValue,
     ) -> Result<(), JsValue> {
         let name = &string_arg(&name, "the overlay name")?;
+        let on = bool_arg(&on, "setOverlay's second argument")?;
         self.with(|s| {
             if !s.shown.set(name, on) {
                 return Err(unknown_overlay(name));
@@ -800,7 +920,7 @@ impl Viewer {
     }
 
     /// Whether an overlay is shown. Throws for an unknown name.
-    pub fn overlay(&self, #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue) -> Result<bool, JsValue> {
+    pub fn overlay(&self, #[wasm_bindgen(unchecked_param_type = "OverlayName")] name: JsValue) -> Result<bool, JsValue> {
         let name = &string_arg(&name, "the overlay name")?;
         self.state.borrow().shown.get(name).ok_or_else(|| unknown_overlay(name))
     }
@@ -835,7 +955,7 @@ impl Viewer {
 
     /// Sets a DOF (radians, clamped; see `Hand.setAngle`) and returns the
     /// value set. Successive calls for the same DOF make one undo step, as
-    /// a slider drag should. Throws for an unknown name or a non-finite
+    /// a slider drag should, until `commit()` or a pause of a second. Throws for an unknown name or a non-finite
     /// value, changing nothing.
     #[wasm_bindgen(js_name = setAngle)]
     pub fn set_angle(
@@ -853,10 +973,21 @@ impl Viewer {
         }
         self.with(|s| {
             s.tween = None;
+            let now = now_ms();
+            if now - s.last_slider > SLIDER_PAUSE_MS {
+                s.history.seal();
+            }
+            s.last_slider = now;
             let v = s.shared.get_mut().set_angle(name, radians as f32).unwrap_or(0.0);
             s.record(Some(i));
             Ok(v)
         })
+    }
+
+    /// Ends a run of `setAngle` calls: the next one starts a new undo step
+    /// (call it when a slider is let go; a pause of a second does it too).
+    pub fn commit(&mut self) {
+        self.with(|s| s.history.seal());
     }
 
     /// Moves to a preset, animated over `seconds` (default 0.45; 0 jumps).
@@ -874,9 +1005,7 @@ impl Viewer {
         }
         self.with(|s| {
             s.finish_gesture(false);
-            if let Some(b) = s.ball.take() {
-                let _ = s.shared.get_mut().remove_object(b.id);
-            }
+            s.drop_ball();
             let from = *s.shared.get().angles();
             s.shared
                 .get_mut()
@@ -908,6 +1037,7 @@ impl Viewer {
         let state = &string_arg(&state, "the state string")?;
         self.with(|s| {
             s.tween = None;
+            s.drop_ball();
             s.shared
                 .get_mut()
                 .decode_state(state)
@@ -923,6 +1053,7 @@ impl Viewer {
         self.with(|s| {
             s.finish_gesture(false);
             s.tween = None;
+            s.drop_ball();
             let shared = s.shared.clone();
             let done = s.history.undo(&mut shared.get_mut());
             done
@@ -934,6 +1065,7 @@ impl Viewer {
         self.with(|s| {
             s.finish_gesture(false);
             s.tween = None;
+            s.drop_ball();
             let shared = s.shared.clone();
             let done = s.history.redo(&mut shared.get_mut());
             done
@@ -965,7 +1097,8 @@ impl Viewer {
     /// Puts a ball (35 mm radius) on the open palm and closes the hand on
     /// it, or takes it away and gives the previous pose back.
     #[wasm_bindgen(js_name = setBall)]
-    pub fn set_ball(&mut self, on: bool) -> Result<(), JsValue> {
+    pub fn set_ball(&mut self, #[wasm_bindgen(unchecked_param_type = "boolean")] on: JsValue) -> Result<(), JsValue> {
+        let on = bool_arg(&on, "setBall's argument")?;
         self.with(|s| {
             if on == s.ball.is_some() {
                 return Ok(());
@@ -1030,7 +1163,7 @@ impl Viewer {
     /// Puts the camera: `yaw` around the vertical (radians; 0 looks at the
     /// palm of an upright hand), `pitch` above the horizon (radians, −80° to
     /// 85°), `zoom` the distance as a factor of the one that frames the hand
-    /// (0.2 to 6). Throws for a number that is not finite, changing nothing.
+    /// (0.2 to 3). Throws for a number that is not finite, changing nothing.
     #[wasm_bindgen(js_name = setView)]
     pub fn set_view(&mut self, yaw: f64, pitch: f64, zoom: f64) -> Result<(), JsValue> {
         if !(yaw.is_finite() && pitch.is_finite() && zoom.is_finite() && zoom > 0.0) {
@@ -1115,6 +1248,7 @@ impl Viewer {
 
     /// The names of the joint handles, `thumb.cmc` … `little.dip`.
     #[wasm_bindgen(js_name = handleNames)]
+    #[wasm_bindgen(unchecked_return_type = "HandleName[]")]
     pub fn handle_names() -> Vec<String> {
         handles().iter().map(|h| h.name.to_string()).collect()
     }
@@ -1124,7 +1258,7 @@ impl Viewer {
     #[wasm_bindgen(js_name = handlePosition)]
     pub fn handle_position(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "HandleName")] name: JsValue,
     ) -> Result<Option<Vec<f32>>, JsValue> {
         let name = &string_arg(&name, "the handle name")?;
         let s = self.state.borrow();
@@ -1133,14 +1267,17 @@ impl Viewer {
             .iter()
             .position(|h| h.name == name)
             .ok_or_else(|| js_error(&format!("unknown handle {name:?}; see Viewer.handleNames()")))?;
-        Ok(s.handle_px(i, &s.view()).map(|p| vec![p.x, p.y]))
+        Ok(s
+            .handle_px(i, &s.view())
+            .filter(|p| p.x >= 0.0 && p.y >= 0.0 && p.x <= s.size.x && p.y <= s.size.y)
+            .map(|p| vec![p.x, p.y]))
     }
 
     /// Where a point `(u, v)` of the palm surface shows on the canvas,
     /// `[x, y]` in CSS pixels, or `undefined` when it is off screen.
     #[wasm_bindgen(js_name = palmPosition)]
     pub fn palm_position(&self, u: f32, v: f32) -> Option<Vec<f32>> {
-        if !(u.is_finite() && v.is_finite()) {
+        if !((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)) {
             return None;
         }
         let s = self.state.borrow();
