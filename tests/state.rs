@@ -103,6 +103,12 @@ fn sketched_lines_round_trip() {
     other.decode_state(&s).unwrap();
     assert_eq!(other.palm_lines().len(), 5);
     same_lines(&h, &other).unwrap();
+    // Decoding and encoding again gives the same string, again and again
+    // (a shared link stays the same link).
+    assert_eq!(other.encode_state(), s);
+    let mut third = Hand::default_hand(Side::Right, 2000).unwrap();
+    third.decode_state(&other.encode_state()).unwrap();
+    assert_eq!(third.encode_state(), s);
     // Removing a default crease spells the other two out.
     let first = h.palm_lines()[0].id;
     h.remove_palm_line(first).unwrap();

@@ -208,6 +208,7 @@ function markPreset() {
 function applyPreset(name) {
   state.viewer.setPreset(name);
   state.preset = name;
+  presetAngles = null;
   $('ball').checked = false;
   markPreset();
 }
@@ -237,8 +238,25 @@ function updateStatus() {
   );
 }
 
+/** The angles the chosen preset ended at: an edit away from them unmarks it. */
+let presetAngles = null;
+const currentAngles = () => state.hand.dofNames().map((n) => state.hand.angle(n));
+
+function trackPreset() {
+  if (state.viewer.animating || !state.preset) return;
+  const now = currentAngles();
+  if (!presetAngles) {
+    presetAngles = now; // the preset's animation just ended here
+  } else if (now.some((a, i) => Math.abs(a - presetAngles[i]) > 1e-6)) {
+    state.preset = null;
+    presetAngles = null;
+    markPreset();
+  }
+}
+
 /** After every frame in which the hand changed. */
 function onHandChanged() {
+  trackPreset();
   syncSliders();
   syncEditButtons();
   updateStatus();
@@ -302,6 +320,7 @@ function setHand(hand, source) {
   state.hand = hand;
   state.source = source;
   state.preset = 'rest';
+  presetAngles = null;
   for (const name of OPTIONS) {
     const want = document.querySelector(`[data-option="${name}"]`)?.checked ?? true;
     hand.setOption(name, want);
@@ -451,11 +470,14 @@ window.addEventListener('unhandledrejection', (ev) => showError(ev.reason));
 // Someone edits the fragment by hand, or goes back to a link.
 window.addEventListener('hashchange', () => {
   if (location.hash === lastFragment) return;
-  run(() => restoreFragment());
+  run(() => restoreFragment(false));
 });
 
-/** Applies the fragment to the page's hand; a bad one shows why and leaves the hand as it is. */
-function restoreFragment() {
+/**
+ * Applies the fragment to the page's hand; a bad one shows why and leaves
+ * the hand as it is (at load: the default pose).
+ */
+function restoreFragment(atLoad) {
   let parsed;
   try {
     parsed = parseFragment(location.hash);
@@ -471,7 +493,8 @@ function restoreFragment() {
   } catch (err) {
     lastFragment = '';
     writeFragment();
-    throw new Error(`This link's pose could not be read, so the default pose is shown. (${err instanceof Error ? err.message : err})`);
+    const what = atLoad ? 'so the default pose is shown' : 'so the hand is left as it was';
+    throw new Error(`This link's pose could not be read, ${what}. (${err instanceof Error ? err.message : err})`);
   }
 }
 
@@ -497,7 +520,7 @@ async function start() {
     // reported by restoreFragment below
   }
   setHand(defaultHand(wanted), 'default');
-  await run(() => restoreFragment());
+  await run(() => restoreFragment(true));
   setMode('pose');
   // Test hooks, as the controls do it.
   Object.assign(state, { setOverlay, setBall, setOption, setMode, setMethod, applyPreset, setHand: (h, s) => setHand(h, s ?? 'script') });

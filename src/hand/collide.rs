@@ -40,7 +40,7 @@ use glam::{Vec2, Vec3};
 use super::binding::Bindings;
 use super::dof::{self, Axis, Joint, Pose};
 use super::error::HandError;
-use super::fold::soft_push;
+use super::fold::{soft_push, SOFT};
 use super::palm::Palm;
 use super::skeleton::Digit;
 use super::sweep::{Sweep, SweepTable, SAMPLES};
@@ -327,6 +327,8 @@ struct Accum {
     normal: Vec3,
     /// Largest fade-in of the overlaps (0 … 1).
     strength: f32,
+    /// Deepest overlap, margin included (metres).
+    reach: f32,
 }
 
 impl Accum {
@@ -340,6 +342,7 @@ impl Accum {
         self.point += point * w;
         self.normal += normal * w;
         self.strength = self.strength.max(s);
+        self.reach = self.reach.max(reach);
     }
 }
 
@@ -1078,7 +1081,11 @@ impl Collisions {
                 for &v in list {
                     let p = &mut positions[v as usize];
                     // Its side is the one `n` points away from.
-                    let push = soft_push(-(*p - point).dot(n));
+                    // Never farther than the primitives overlap: skin far
+                    // past the plane lies there for another reason (the
+                    // plane stands for a small disc or sphere) and pushing
+                    // it all the way would flatten the part.
+                    let push = soft_push(-(*p - point).dot(n)).min(a.reach + SOFT);
                     if push <= 0.0 {
                         continue;
                     }

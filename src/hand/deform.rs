@@ -634,7 +634,7 @@ impl Hand {
         for l in &state.lines {
             // Decoded lines are always valid (2+ points in [0, 1]², width
             // and depth in range), so this cannot fail half way.
-            self.palm.add_line(&l.points, l.width, l.depth)?;
+            self.palm.add_line_as_is(&l.points, l.width, l.depth)?;
         }
         Ok(())
     }

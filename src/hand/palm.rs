@@ -588,6 +588,20 @@ impl Palm {
     /// clipped into it), `width` the valley's half-width and `depth` its
     /// maximum depth, in metres. Returns its id.
     pub fn add_line(&mut self, uv: &[Vec2], width: f32, depth: f32) -> Result<u32, HandError> {
+        Self::check_line(uv, width, depth)?;
+        Ok(self.push_line(resample(uv), width, depth))
+    }
+
+    /// Adds a line whose points are already resampled (a decoded state):
+    /// kept as they are, clipped into `[0, 1]²`, so encoding the hand again
+    /// gives the same string.
+    pub fn add_line_as_is(&mut self, points: &[Vec2], width: f32, depth: f32) -> Result<u32, HandError> {
+        Self::check_line(points, width, depth)?;
+        let points = points.iter().map(|p| p.clamp(Vec2::ZERO, Vec2::ONE)).collect();
+        Ok(self.push_line(points, width, depth))
+    }
+
+    fn check_line(uv: &[Vec2], width: f32, depth: f32) -> Result<(), HandError> {
         if uv.len() < 2 {
             return Err(HandError::InvalidArgument(format!(
                 "a palm line needs at least 2 points, got {}",
@@ -610,7 +624,10 @@ impl Palm {
                 "palm line depth {depth} m is outside (0, {MAX_LINE_DEPTH}] m"
             )));
         }
-        let points = resample(uv);
+        Ok(())
+    }
+
+    fn push_line(&mut self, points: Vec<Vec2>, width: f32, depth: f32) -> u32 {
         let id = self.next_id;
         self.next_id += 1;
         self.lines.push(PalmLine {
@@ -620,7 +637,7 @@ impl Palm {
             depth,
         });
         self.refresh_lines();
-        Ok(id)
+        id
     }
 
     /// Removes a line by id.

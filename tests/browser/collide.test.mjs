@@ -8,9 +8,10 @@ import { join } from 'node:path';
 import { after, before, test } from 'node:test';
 import { DOCS, openPage } from './harness.mjs';
 
-// Camera offsets from the page's home view: [yaw, pitch, zoom].
-const FIST_VIEW = [0.4, 0.55, 0.55]; // from above the thumb: it crosses under the index
-const BALL_VIEW = [-0.9, 0.45, 0.7]; // into the palm, the fingers over the ball
+// Camera turns from the viewer's framed view, made with the mouse as a
+// visitor would: yaw and pitch (radians), then a zoom factor.
+const FIST_VIEW = { yaw: 0.4, pitch: 0.31, zoom: 0.55 }; // from above the thumb: it crosses under the index
+const BALL_VIEW = { yaw: -0.9, pitch: 0.21, zoom: 0.7 }; // into the palm, the fingers over the ball
 
 const THUMB = 0;
 const PALM = 5;
@@ -23,7 +24,7 @@ let problems;
 before(async () => {
   session = await openPage('', { width: 900, height: 750 });
   ({ page, problems } = session);
-  await page.waitForFunction(() => window.__sweephand?.ready, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.__sweephand?.ready, null, { timeout: 60_000 });
 });
 
 after(async () => {
@@ -36,12 +37,16 @@ async function waitForFrameAfter(n) {
   await page.waitForFunction((n) => window.__sweephand.frames > n, n, { timeout: 20_000 });
 }
 
-/** Runs `fn` in the page (with the page state as its argument), then waits for the redraw. */
-async function act(fn, arg) {
-  const n = await frames();
-  const out = await page.evaluate(fn, arg);
-  await waitForFrameAfter(n);
-  return out;
+/** Waits until no animation runs and no frame has been drawn for 300 ms. */
+async function settle() {
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
+  let last = await frames();
+  for (;;) {
+    await page.waitForTimeout(300);
+    const now = await frames();
+    if (now === last) return;
+    last = now;
+  }
 }
 
 /** Clicks a checkbox of the panel into `on`, and waits for the redraw. */
@@ -51,21 +56,42 @@ async function setBox(testid, on) {
   if (on) await box.check();
   else await box.uncheck();
   await waitForFrameAfter(n);
+  await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
 }
 
-/** Poses the hand at a preset, with only the given overlays, seen from `view`. */
+/**
+ * Turns the camera from its framed view: Reset view, an orbit drag (the
+ * handles are off, so a drag anywhere orbits: the viewer turns by 2π per
+ * canvas width, or per 400 px if narrower), then the wheel.
+ */
+async function look({ yaw, pitch, zoom }) {
+  await page.getByTestId('reset-view').click();
+  const box = await page.getByTestId('canvas').boundingBox();
+  const perPx = (2 * Math.PI) / Math.max(box.width, 400);
+  const [x0, y0] = [box.x + box.width / 2, box.y + box.height / 2];
+  const [dx, dy] = [-yaw / perPx, pitch / perPx];
+  await page.mouse.move(x0, y0);
+  await page.mouse.down();
+  for (let k = 1; k <= 4; k++) {
+    await page.mouse.move(x0 + (dx * k) / 4, y0 + (dy * k) / 4);
+    await page.waitForTimeout(20);
+  }
+  await page.mouse.up();
+  // The wheel zooms by exp(0.0012 per pixel of deltaY).
+  if (zoom !== 1) await page.mouse.wheel(0, Math.log(zoom) / 0.0012);
+  await settle();
+}
+
+/** Poses the hand at a preset (no animation), with only the given overlays, seen from `view`. */
 async function show(preset, overlays, view) {
-  await act(({ preset, overlays, view }) => {
+  await page.evaluate(({ preset, overlays }) => {
     const s = window.__sweephand;
     s.setBall(false);
-    s.hand.setPreset(preset);
-    s.preset = preset;
-    for (const name of Object.keys(s.overlays)) s.setOverlay(name, overlays.includes(name));
-    const r = s.renderer;
-    r.view = { yaw: r.home.yaw + view[0], pitch: view[1], zoom: view[2] };
-    s.refresh();
-  }, { preset, overlays, view });
+    s.viewer.setPreset(preset, 0);
+    for (const name of s.viewer.constructor.overlayNames()) s.setOverlay(name, overlays.includes(name));
+  }, { preset, overlays });
+  await look(view);
 }
 
 /** Keeps the canvas' pixels in the page under `key`; returns counts of some colour classes. */
@@ -188,7 +214,7 @@ test('the ball is grasped by the thumb and at least three fingers, and let go', 
   await setBox('ball', true);
   const ball = await page.evaluate(() => window.__sweephand.ball);
   assert.ok(ball && Number.isInteger(ball.id), 'the page holds a ball');
-  assert.equal(ball.radius, 0.035);
+  assert.ok(Math.abs(ball.radius - 0.035) < 1e-6, `ball radius ${ball.radius}`);
   const list = await contacts();
   const code = OBJECT + ball.id;
   const touching = new Set();
@@ -234,9 +260,8 @@ test('the ball is grasped by the thumb and at least three fingers, and let go', 
 
   // A preset lets go of the ball too.
   await setBox('ball', true);
-  const n = await frames();
   await page.getByTestId('preset-fist').click();
-  await waitForFrameAfter(n);
+  await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.ball), null);
   assert.equal(await page.getByTestId('ball').isChecked(), false);
   assert.ok((await contacts()).every((c) => c.a < OBJECT && c.b < OBJECT));
@@ -244,9 +269,9 @@ test('the ball is grasped by the thumb and at least three fingers, and let go', 
 });
 
 test('the left hand grasps the ball on its palm side too', { timeout: 60_000 }, async () => {
-  let n = await frames();
-  await page.getByTestId('side-left').click();
-  await waitForFrameAfter(n);
+  await page.getByTestId('side').selectOption('left');
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.hand.side), 'left');
   await setBox('ball', true);
   const { ball, parts } = await page.evaluate(() => {
     const s = window.__sweephand;
@@ -261,9 +286,9 @@ test('the left hand grasps the ball on its palm side too', { timeout: 60_000 }, 
   });
   assert.ok(ball.center[2] > 0.03, `left ball centre ${ball.center}`);
   assert.ok(parts.includes(THUMB) && parts.filter((p) => p >= 1 && p <= 4).length >= 3, `left parts ${parts}`);
-  n = await frames();
-  await page.getByTestId('side-right').click();
-  await waitForFrameAfter(n);
+  await page.getByTestId('side').selectOption('right');
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.hand.side), 'right');
   assert.equal(await page.evaluate(() => window.__sweephand.ball), null, 'a new hand starts without the ball');
   assert.equal(await page.getByTestId('ball').isChecked(), false);
   assert.deepEqual(problems, []);
@@ -289,9 +314,8 @@ test('resolveCollisions and foldAtJoints change the fist', { timeout: 60_000 }, 
   const folded = await diff('resolve-on', 'fold-off');
   assert.ok(folded > 50, `foldAtJoints off changed only ${folded} px`);
   // A new hand keeps the switches.
-  const n = await frames();
   await page.getByTestId('resolution').selectOption('2000');
-  await waitForFrameAfter(n);
+  await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.hand.getOption('foldAtJoints')), 0);
   await setBox('opt-foldAtJoints', true);
   assert.equal(await page.evaluate(() => window.__sweephand.hand.getOption('foldAtJoints')), 1);

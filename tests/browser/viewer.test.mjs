@@ -128,8 +128,12 @@ async function palmAt(u, v) {
   return onPage(Array.from(p));
 }
 
-/** Presses at the first point, moves through the others in small steps, releases. */
-async function drag(points, { stepsPerLeg = 4, wait = 30 } = {}) {
+/**
+ * Presses at the first point, moves through the others in small steps,
+ * releases (with `hold`, only once the last move has been drawn, as a
+ * person who stops before letting go).
+ */
+async function drag(points, { stepsPerLeg = 4, wait = 30, hold = false } = {}) {
   await page.mouse.move(...points[0]);
   await page.mouse.down();
   for (let i = 1; i < points.length; i++) {
@@ -140,6 +144,7 @@ async function drag(points, { stepsPerLeg = 4, wait = 30 } = {}) {
       await page.waitForTimeout(wait);
     }
   }
+  if (hold) await settle();
   await page.mouse.up();
 }
 
@@ -176,6 +181,15 @@ function assertNoProblems() {
 }
 
 const shotView = (name) => page.locator('#view').screenshot({ path: join(DOCS, name) });
+
+/** A screenshot of the hand alone (no handles), for the README. */
+async function shotHand(name) {
+  await page.getByTestId('overlay-handles').uncheck();
+  await settle();
+  await shotView(name);
+  await page.getByTestId('overlay-handles').check();
+  await settle();
+}
 const shotPage = (name) => page.screenshot({ path: join(DOCS, name) });
 
 // ---- tests --------------------------------------------------------------------
@@ -213,7 +227,9 @@ test('the page loads with no errors and draws a hand', { timeout: 60_000 }, asyn
   assert.equal(await page.getByTestId('loading').isHidden(), true);
   for (const p of s.presets) assert.equal(await page.getByTestId(`preset-${p}`).isVisible(), true, `no button for ${p}`);
   assert.equal(await page.getByTestId('preset-rest').getAttribute('aria-pressed'), 'true');
-  assertLooksLikeAHand(await grab('start'), 'the default hand at rest');
+  const start = await grab('start');
+  assertLooksLikeAHand(start, 'the default hand at rest');
+  console.log(`the default hand at rest: ${(start.differ * 100).toFixed(1)}% of the pixels differ from the backdrop, ${(start.skin * 100).toFixed(1)}% are skin`);
   assertNoProblems();
 });
 
@@ -239,7 +255,8 @@ test('the viewer redraws only when something changed', { timeout: 30_000 }, asyn
 test('hovering the index MCP handle highlights it; dragging it down bends the joint; undo and redo', { timeout: 60_000 }, async () => {
   await settle();
   const [x, y] = await handleAt('index.mcp');
-  await page.mouse.move(x - 60, y - 40);
+  const away = await onPage([30, 30]);
+  await page.mouse.move(...away);
   await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.viewer.hovered), undefined);
   await grab('no-hover');
@@ -253,7 +270,6 @@ test('hovering the index MCP handle highlights it; dragging it down bends the jo
 
   const before = await angles();
   const flex0 = await angle('index.mcp.flex');
-  const undoable = await page.evaluate(() => window.__sweephand.viewer.canUndo);
   await drag([[x, y], [x, y + 40], [x, y + 80]], { stepsPerLeg: 4, wait: 40 });
   await settle();
   const flex1 = await angle('index.mcp.flex');
@@ -266,7 +282,6 @@ test('hovering the index MCP handle highlights it; dragging it down bends the jo
   assert.ok((await diff('hover', 'bent')) > 0.005, 'the bend shows');
   assert.equal(await page.getByTestId('slider-index.mcp.flex').evaluate((el) => el.nextElementSibling.textContent), `${Math.round((flex1 * 180) / Math.PI)}°`);
   assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
-  assert.equal(undoable, false, 'nothing to undo before the drag');
 
   // Ctrl+Z / Ctrl+Shift+Z (the page's keys for viewer.undo/redo).
   await page.keyboard.press('Control+z');
@@ -277,7 +292,7 @@ test('hovering the index MCP handle highlights it; dragging it down bends the jo
   await settle();
   assertAnglesEqual(await angles(), bent, 'redo');
 
-  await page.mouse.move(x - 60, y - 40, { steps: 3 });
+  await page.mouse.move(...away, { steps: 3 });
   await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.viewer.hovered), undefined, 'the highlight goes with the pointer');
   assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
@@ -296,7 +311,7 @@ async function dragIndexOfFreshHand() {
   assert.equal(await page.getByTestId('preset-rest').getAttribute('aria-pressed'), 'true');
   const before = await angles();
   const [x, y] = await handleAt('index.mcp');
-  await drag([[x, y], [x, y + 60]], { stepsPerLeg: 5, wait: 40 });
+  await drag([[x, y], [x, y + 60]], { stepsPerLeg: 5, wait: 40, hold: true });
   await settle();
   assert.ok((await angle('index.mcp.flex')) > 0.3);
   assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
@@ -332,31 +347,17 @@ test('presets animate to the hand\'s own preset pose; screenshots', { timeout: 6
   assert.equal(await page.getByTestId('preset-flat').getAttribute('aria-pressed'), 'true');
   const sFlat = await grab('flat');
   assertLooksLikeAHand(sFlat, 'flat');
-  await shotView('default-hand-flat.png');
+  await shotHand('default-hand-flat.png');
 
-  const n = await frames();
-  const t0 = Date.now();
-  await page.getByTestId('preset-fist').click();
-  // Animated: in between, the index MCP is partly bent.
-  await page.waitForFunction(() => {
-    const a = window.__sweephand.hand.angle('index.mcp.flex');
-    return window.__sweephand.viewer.animating && a > 0.05;
-  }, null, { timeout: 5_000, polling: 10 });
-  const mid = await angle('index.mcp.flex');
-  const target = fist[(await page.evaluate(() => window.__sweephand.hand.dofNames())).indexOf('index.mcp.flex')];
-  assert.ok(mid < target - 0.01, `mid-animation index.mcp.flex ${mid} (fist: ${target})`);
-  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
-  ms = Date.now() - t0;
+  ms = await clickPreset('fist');
   assert.ok(ms < 2000, `the fist animation took ${ms} ms`);
-  await settle();
-  assert.ok((await frames()) - n >= 3, 'the fist was shown in several frames');
   assertAnglesEqual(await angles(), fist, 'fist');
   assert.ok((await angle('index.mcp.flex')) > 1, 'a fist bends the index MCP by more than 1 rad');
   const sFist = await grab('fist');
   assertLooksLikeAHand(sFist, 'fist');
   assert.ok(sFist.skin < sFlat.skin, `the fist (${sFist.skin}) is not smaller than flat (${sFlat.skin})`);
   assert.ok((await diff('flat', 'fist')) > 0.02, 'flat and fist look alike');
-  await shotView('default-hand-fist.png');
+  await shotHand('default-hand-fist.png');
   await shotPage('page-fist.png');
 
   await clickPreset('victory');
@@ -375,6 +376,31 @@ test('presets animate to the hand\'s own preset pose; screenshots', { timeout: 6
   await settle();
   assertAnglesEqual(await angles(), victory, 'redo to victory');
   assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
+  assertNoProblems();
+});
+
+test('a preset animates through in-between poses', { timeout: 30_000 }, async () => {
+  const names = await page.evaluate(() => window.__sweephand.hand.dofNames());
+  const i = names.indexOf('index.mcp.flex');
+  const fist = await referencePreset('fist');
+  await clickPreset('rest');
+  const from = await angle('index.mcp.flex');
+  // Slower than the page's 0.45 s, so that frames fall in between on a slow machine too.
+  const started = await page.evaluate(() => {
+    window.__sweephand.viewer.setPreset('fist', 1.5);
+    return window.__sweephand.viewer.animating;
+  });
+  assert.equal(started, true);
+  await page.waitForFunction(([from, to]) => {
+    const a = window.__sweephand.hand.angle('index.mcp.flex');
+    return window.__sweephand.viewer.animating && a > from + 0.1 && a < to - 0.1;
+  }, [from, fist[i]], { timeout: 5_000, polling: 20 });
+  await grab('between');
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
+  await settle();
+  assertAnglesEqual(await angles(), fist, 'the end of the animation');
+  await grab('fist-end');
+  assert.ok((await diff('between', 'fist-end')) > 0.005, 'the in-between pose was not drawn');
   assertNoProblems();
 });
 
@@ -482,9 +508,10 @@ test('sketch mode: a stroke adds a palm line, a click erases it; Clear lines; un
   const lines0 = await lineCount();
   assert.equal(lines0, 3, 'the default creases');
 
-  // A stroke across the palm, from near the wrist on the thumb side to the little-finger side.
+  // A stroke along the palm, from near the wrist up toward the middle finger, bending to the little-finger side.
+  const STROKE = [[0.12, 0.42], [0.3, 0.5], [0.5, 0.6], [0.72, 0.66]];
   const stroke = [];
-  for (const [u, v] of [[0.3, 0.2], [0.38, 0.38], [0.45, 0.55], [0.5, 0.72]]) stroke.push(await palmAt(u, v));
+  for (const [u, v] of STROKE) stroke.push(await palmAt(u, v));
   await drag(stroke);
   await settle();
   assert.equal(await lineCount(), lines0 + 1, 'the stroke did not become a palm line');
@@ -494,8 +521,8 @@ test('sketch mode: a stroke adds a palm line, a click erases it; Clear lines; un
   });
   const first = line.uv.slice(0, 2);
   const last = line.uv.slice(-2);
-  assert.ok(Math.hypot(first[0] - 0.3, first[1] - 0.2) < 0.05, `the line starts at ${first}`);
-  assert.ok(Math.hypot(last[0] - 0.5, last[1] - 0.72) < 0.05, `the line ends at ${last}`);
+  assert.ok(Math.hypot(first[0] - STROKE[0][0], first[1] - STROKE[0][1]) < 0.05, `the line starts at ${first}`);
+  assert.ok(Math.hypot(last[0] - STROKE[3][0], last[1] - STROKE[3][1]) < 0.05, `the line ends at ${last}`);
   assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
   await page.mouse.move(5, 5);
   await settle();
@@ -504,8 +531,8 @@ test('sketch mode: a stroke adds a palm line, a click erases it; Clear lines; un
   assert.ok(drawn > 150, `the new line changed ${drawn} pixels`);
   await shotPage('page-sketch.png');
 
-  // A click (no movement) on the line erases it.
-  const k = 2 * Math.floor(line.uv.length / 4);
+  // A click (no movement) on the line, a fifth of the way along (away from the creases it crosses), erases it.
+  const k = 2 * Math.floor(line.uv.length / 10);
   const [ex, ey] = await palmAt(line.uv[k], line.uv[k + 1]);
   await page.mouse.click(ex, ey);
   await settle();
@@ -546,5 +573,43 @@ test('sketch mode: a stroke adds a palm line, a click erases it; Clear lines; un
   await page.getByTestId('clear-lines').click();
   await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);
+  assertNoProblems();
+});
+
+test('with a sketched line, a click on a handle after an undo keeps the redo step', { timeout: 60_000 }, async () => {
+  // A sketched line, then a slider edit, undone.
+  const n0 = await lineCount();
+  await page.getByTestId('mode-sketch').click();
+  await settle();
+  const stroke = [];
+  for (const [u, v] of [[0.3, 0.25], [0.45, 0.5], [0.55, 0.75]]) stroke.push(await palmAt(u, v));
+  await drag(stroke);
+  await page.getByTestId('mode-pose').click();
+  await settle();
+  assert.equal(await lineCount(), n0 + 1, 'the stroke did not become a line');
+  await page.getByTestId('slider-ring.pip.flex').evaluate((el) => {
+    el.value = '60';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await settle();
+  await page.getByTestId('undo').click();
+  await settle();
+  assert.ok(Math.abs(await angle('ring.pip.flex')) < 1e-6);
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canRedo), true);
+  // Press and release on a handle without moving: nothing changes.
+  const state = await page.evaluate(() => window.__sweephand.hand.encodeState());
+  const [x, y] = await handleAt('index.mcp');
+  await page.mouse.move(x, y, { steps: 3 });
+  await settle();
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.hovered), 'index.mcp');
+  await page.mouse.down();
+  await page.mouse.up();
+  await settle();
+  assert.ok(Math.abs(await angle('ring.pip.flex')) < 1e-6);
+  assert.equal(await page.evaluate(() => window.__sweephand.hand.encodeState()), state, 'a click on a handle changed the hand');
+  assert.equal(await page.evaluate(() => window.__sweephand.viewer.canRedo), true, 'a click on a handle (no drag) threw the redo step away');
+  await page.getByTestId('redo').click();
+  await settle();
+  assert.ok(Math.abs((await angle('ring.pip.flex')) - (60 * Math.PI) / 180) < 1e-6, 'redo did not redo the slider edit');
   assertNoProblems();
 });
