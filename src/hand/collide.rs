@@ -327,7 +327,8 @@ struct Accum {
     normal: Vec3,
     /// Largest fade-in of the overlaps (0 … 1).
     strength: f32,
-    /// Deepest overlap, margin included (metres).
+    /// Deepest overlap, margin included (metres): `reach − MARGIN` is how
+    /// far the primitives overlap.
     reach: f32,
 }
 
@@ -1081,11 +1082,12 @@ impl Collisions {
                 for &v in list {
                     let p = &mut positions[v as usize];
                     // Its side is the one `n` points away from.
-                    // Never farther than the primitives overlap: skin far
-                    // past the plane lies there for another reason (the
-                    // plane stands for a small disc or sphere) and pushing
-                    // it all the way would flatten the part.
-                    let push = soft_push(-(*p - point).dot(n)).min(a.reach + SOFT);
+                    // Never farther than the primitives overlap (plus the
+                    // soft zone): skin far past the plane lies there for
+                    // another reason (the plane stands for a small disc or
+                    // sphere, or the primitives only near each other), and
+                    // pushing it all the way would flatten the part.
+                    let push = soft_push(-(*p - point).dot(n)).min((a.reach - MARGIN).max(0.0) + SOFT);
                     if push <= 0.0 {
                         continue;
                     }
