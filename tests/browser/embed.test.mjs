@@ -139,6 +139,41 @@ test('bad arguments throw clear errors and change nothing', async () => {
   assert.equal(await page.evaluate(() => typeof window.plain.hand.encodeState()), 'string');
 });
 
+test('touch: two fingers pinch to zoom, one finger bends a joint', async () => {
+  const r = await page.evaluate(async () => {
+    const v = window.styled;
+    const c = document.getElementById('styled');
+    const rect = c.getBoundingClientRect();
+    const off = 7 + 13; // border + padding
+    const fire = (type, id, x, y) =>
+      c.dispatchEvent(new PointerEvent(type, { pointerId: id, pointerType: 'touch', isPrimary: id === 1, clientX: rect.left + off + x, clientY: rect.top + off + y, button: 0, buttons: type === 'pointerup' ? 0 : 1, bubbles: true }));
+    const frame = () => new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res)));
+    const zoom0 = v.view.zoom;
+    fire('pointerdown', 1, 150, 150);
+    fire('pointerdown', 2, 250, 150);
+    for (let k = 1; k <= 5; k++) {
+      fire('pointermove', 1, 150 - 10 * k, 150);
+      fire('pointermove', 2, 250 + 10 * k, 150);
+    }
+    fire('pointerup', 1, 100, 150);
+    fire('pointerup', 2, 300, 150);
+    await frame();
+    const zoom1 = v.view.zoom;
+    v.resetView();
+    await frame();
+    const [x, y] = v.handlePosition('middle.pip');
+    const before = v.hand.angle('middle.pip.flex');
+    // A finger lands a little off the handle and takes it.
+    fire('pointerdown', 3, x + 5, y + 4);
+    for (let k = 1; k <= 6; k++) fire('pointermove', 3, x + 5, y + 4 + 6 * k);
+    fire('pointerup', 3, x + 5, y + 40);
+    await frame();
+    return { zoom0, zoom1, before, after: v.hand.angle('middle.pip.flex') };
+  });
+  assert.ok(r.zoom1 < r.zoom0 * 0.8, `spreading two fingers zooms in: ${r.zoom0} → ${r.zoom1}`);
+  assert.ok(r.after > r.before + 0.1, `middle.pip.flex ${r.before} → ${r.after}`);
+});
+
 test('free() gives the canvas back: a new viewer can take it, the hand lives on', async () => {
   const ok = await page.evaluate(async () => {
     const c = document.getElementById('plain');
