@@ -256,6 +256,8 @@ function trackPreset() {
 
 /** After every frame in which the hand changed. */
 function onHandChanged() {
+  // For the benchmark of the first drawn frame (ms after navigation).
+  state.firstFrameMs ??= performance.now();
   trackPreset();
   syncSliders();
   syncEditButtons();

@@ -627,6 +627,23 @@ impl JsHand {
         Ok(())
     }
 
+    /// The LBS/DQS skin weights (see `setMethod`): `joints`, four joint
+    /// indices a vertex (into `jointNames()`), and `weights`, four weights a
+    /// vertex summing to 1 — the file's own for an imported hand that has
+    /// them, else derived from the sweep binding. Copies. For driving the
+    /// same mesh with another skinning (three.js's `SkinnedMesh`).
+    #[wasm_bindgen(js_name = skinWeights, unchecked_return_type = "{ joints: Uint8Array; weights: Float32Array }")]
+    pub fn skin_weights(&self) -> JsValue {
+        let hand = self.hand();
+        let w = hand.skinning().weights();
+        let joints: Vec<u8> = w.joints.iter().flatten().copied().collect();
+        let weights: Vec<f32> = w.weights.iter().flatten().copied().collect();
+        let o = js_sys::Object::new();
+        set(&o, "joints", &js_sys::Uint8Array::from(&joints[..]).into());
+        set(&o, "weights", &Float32Array::from(&weights[..]).into());
+        o.into()
+    }
+
     /// `'sweep'`, `'lbs'` or `'dqs'` (see `setMethod`).
     #[wasm_bindgen(getter, unchecked_return_type = "'sweep' | 'lbs' | 'dqs'")]
     pub fn method(&self) -> String {

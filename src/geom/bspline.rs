@@ -335,9 +335,13 @@ impl<T: SplinePoint> CubicBSpline<T> {
         ders.map(|basis| self.combine(span, &basis))
     }
 
-    /// `Σ_k basis[k] · P_{span - p + k}`.
+    /// `Σ_k basis[k] · P_{span - p + k}`: the point for a basis from
+    /// [`CubicBSpline::basis`]. With fixed
+    /// parameters (the knots do not move when the points do) the basis of a
+    /// parameter can be computed once and used for every re-interpolation.
     #[inline]
-    fn combine(&self, span: usize, basis: &[f32; 4]) -> T {
+    #[must_use]
+    pub fn combine(&self, span: usize, basis: &[f32; 4]) -> T {
         let first = span - self.degree;
         self.control[first..=span]
             .iter()

@@ -137,6 +137,25 @@ impl QuatCurve {
     }
 
     /// Piecewise slerp at `t ∈ [0, 1]`.
+    /// The segment `i` (between keys `i` and `i + 1`) and the fraction
+    /// `s` in it of parameter `t`, for [`QuatCurve::slerp_segment`]: fixed
+    /// for a fixed `t`, whatever the keys.
+    #[must_use]
+    pub fn segment_of(&self, t: f32) -> (usize, f32) {
+        let t = t.clamp(0.0, 1.0);
+        let n = self.params.len();
+        let i = self.params[1..n - 1].partition_point(|&u| u <= t);
+        let (u0, u1) = (self.params[i], self.params[i + 1]);
+        (i, ((t - u0) / (u1 - u0)).clamp(0.0, 1.0))
+    }
+
+    /// Whether the curve is the paper's piecewise slerp (the keys alone
+    /// define it, segment by segment).
+    #[must_use]
+    pub fn is_piecewise_slerp(&self) -> bool {
+        self.smooth.is_none()
+    }
+
     fn slerp_at(&self, t: f32) -> Quat {
         // Segment i with params[i] ≤ t < params[i+1] (the last one for t = 1).
         let n = self.params.len();

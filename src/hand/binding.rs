@@ -344,14 +344,13 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
 /// Rebuilds every vertex from the posed sweeps by Eq. (1) and blends:
 /// `V' = Σ wₖ (R(tₖ) localₖ + T(tₖ))`. Allocates nothing.
 pub fn reconstruct(bindings: &Bindings, sweeps: &[Sweep; 5], out: &mut [Vec3]) {
-    for (v, o) in out.iter_mut().enumerate() {
-        let mut acc = Vec3::ZERO;
-        for b in bindings.of(v) {
-            let (m, origin) = sweeps[b.sweep as usize]
-                .table
-                .frame(b.sample as usize, b.frac);
-            acc += (m * b.local + origin) * b.weight;
+    let tables = [0, 1, 2, 3, 4].map(|k| &sweeps[k].table);
+    for (o, w) in out.iter_mut().zip(bindings.offsets.windows(2)) {
+        let mut acc = glam::Vec3A::ZERO;
+        for b in &bindings.items[w[0] as usize..w[1] as usize] {
+            let p = tables[b.sweep as usize].point(b.sample as usize, b.frac, b.local.into());
+            acc += p * b.weight;
         }
-        *o = acc;
+        *o = acc.into();
     }
 }

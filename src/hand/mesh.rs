@@ -127,6 +127,8 @@ impl Mesh {
 pub struct WeldMap {
     /// For each vertex, the index of the first vertex with the same position.
     pub canonical: Vec<u32>,
+    /// No two vertices share a position (`canonical[i] == i` everywhere).
+    identity: bool,
 }
 
 impl WeldMap {
@@ -154,16 +156,14 @@ impl WeldMap {
             }
             start = end;
         }
-        Self { canonical }
+        let identity = canonical.iter().enumerate().all(|(i, &c)| c as usize == i);
+        Self { canonical, identity }
     }
 
     /// True when no two vertices share a position.
     #[must_use]
     pub fn is_identity(&self) -> bool {
-        self.canonical
-            .iter()
-            .enumerate()
-            .all(|(i, &c)| c as usize == i)
+        self.identity
     }
 }
 
@@ -181,6 +181,20 @@ pub fn compute_normals(
     debug_assert_eq!(scratch.len(), positions.len());
     debug_assert_eq!(out.len(), positions.len() * 3);
     scratch.fill(Vec3::ZERO);
+    if weld.is_identity() {
+        // No seams: no indirection (the default hand).
+        for tri in indices.chunks_exact(3) {
+            let (a, b, d) = (tri[0] as usize, tri[1] as usize, tri[2] as usize);
+            let n = (positions[b] - positions[a]).cross(positions[d] - positions[a]);
+            scratch[a] += n;
+            scratch[b] += n;
+            scratch[d] += n;
+        }
+        for (o, n) in out.chunks_exact_mut(3).zip(scratch.iter()) {
+            o.copy_from_slice(&n.normalize_or(Vec3::Y).to_array());
+        }
+        return;
+    }
     let c = &weld.canonical;
     for tri in indices.chunks_exact(3) {
         let (a, b, d) = (tri[0] as usize, tri[1] as usize, tri[2] as usize);

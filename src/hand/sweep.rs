@@ -22,7 +22,7 @@
 //! two samples around its `t`, blended linearly. Binding uses the same table,
 //! so the rest pose gives the mesh back exactly.
 
-use glam::{Mat3, Quat, Vec3};
+use glam::{Mat3, Mat3A, Quat, Vec3, Vec3A};
 
 use super::skeleton::{Digit, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
 use crate::geom::{CubicBSpline, Frame, InterpolationMatrix, QuatCurve, QuatInterpolation};
@@ -47,6 +47,9 @@ pub struct SweepTable {
     pub origin: Vec<Vec3>,
     /// `R(tᵢ)` as a matrix (columns: cross-section x, y, sweep direction).
     pub rotation: Vec<Mat3>,
+    /// The same, in SIMD layout, with the step to the next sample:
+    /// `(R, T, R' − R, T' − T)` for Eq. (1) over many vertices.
+    pub(crate) simd: Vec<(Mat3A, Vec3A, Mat3A, Vec3A)>,
 }
 
 impl SweepTable {
@@ -54,6 +57,7 @@ impl SweepTable {
         Self {
             origin: vec![Vec3::ZERO; SAMPLES],
             rotation: vec![Mat3::IDENTITY; SAMPLES],
+            simd: vec![(Mat3A::IDENTITY, Vec3A::ZERO, Mat3A::ZERO, Vec3A::ZERO); SAMPLES],
         }
     }
 
@@ -68,6 +72,24 @@ impl SweepTable {
             m0.z_axis + (m1.z_axis - m0.z_axis) * f,
         );
         (m, self.origin[i].lerp(self.origin[i + 1], f))
+    }
+
+    fn fill_simd(&mut self) {
+        for i in 0..SAMPLES {
+            let (r, t) = (Mat3A::from(self.rotation[i]), Vec3A::from(self.origin[i]));
+            let j = (i + 1).min(SAMPLES - 1);
+            let (r1, t1) = (Mat3A::from(self.rotation[j]), Vec3A::from(self.origin[j]));
+            self.simd[i] = (r, t, r1 - r, t1 - t);
+        }
+    }
+
+    /// The point at `local` in the frame at sample `i` blended toward
+    /// `i + 1` by `f`: the same as [`SweepTable::frame`] applied, in SIMD.
+    #[inline]
+    #[must_use]
+    pub(crate) fn point(&self, i: usize, f: f32, local: Vec3A) -> Vec3A {
+        let (r, t, dr, dt) = &self.simd[i];
+        *r * local + *t + (*dr * local + *dt) * f
     }
 
     /// Parameter `t` of sample `i` plus fraction `f`.
@@ -91,6 +113,18 @@ pub struct Sweep {
     pub table: SweepTable,
     /// Index of the key frame at each of the digit's joints (CMC, MCP, …, tip).
     pub joint_keys: Vec<usize>,
+    /// Where each table sample sits on the curves (fixed parameters).
+    samples: Vec<SampleAt>,
+}
+
+/// A table sample's place on the trajectory (B-spline span and basis) and
+/// on the orientation curve (slerp segment and fraction).
+#[derive(Debug, Clone, Copy)]
+struct SampleAt {
+    span: usize,
+    basis: [f32; 4],
+    segment: usize,
+    frac: f32,
 }
 
 /// Key frames of one digit for the given bone frames and joint positions.
@@ -162,7 +196,16 @@ impl Sweep {
             orientation,
             table: SweepTable::new(),
             joint_keys,
+            samples: Vec::new(),
         };
+        sweep.samples = (0..SAMPLES)
+            .map(|i| {
+                let t = SweepTable::t_of(i, 0.0);
+                let (span, basis) = sweep.trajectory.basis(t);
+                let (segment, frac) = sweep.orientation.segment_of(t);
+                SampleAt { span, basis, segment, frac }
+            })
+            .collect();
         sweep.tabulate();
         sweep
     }
@@ -221,11 +264,61 @@ impl Sweep {
         self.tabulate();
     }
 
+    /// Fills the table. The samples' `t` never change, so their B-spline
+    /// bases and slerp segments are computed once ([`Sweep::new`]); per
+    /// update a segment's angle is found once for all its samples.
     fn tabulate(&mut self) {
-        for i in 0..SAMPLES {
-            let t = SweepTable::t_of(i, 0.0);
-            self.table.origin[i] = self.trajectory.eval(t);
-            self.table.rotation[i] = Mat3::from_quat(self.orientation.eval(t));
+        let keys = self.orientation.keys();
+        let mut seg = usize::MAX;
+        let (mut q0, mut q1, mut theta, mut inv_sin) = (Quat::IDENTITY, Quat::IDENTITY, 0.0f32, 0.0f32);
+        for (i, at) in self.samples.iter().enumerate() {
+            self.table.origin[i] = self.trajectory.combine(at.span, &at.basis);
+            if !self.orientation.is_piecewise_slerp() {
+                self.table.rotation[i] = Mat3::from_quat(self.orientation.eval(SweepTable::t_of(i, 0.0)));
+                continue;
+            }
+            if at.segment != seg {
+                seg = at.segment;
+                (q0, q1) = (keys[seg], keys[seg + 1]);
+                // Keys are sign-aligned: the short way round.
+                let d = q0.dot(q1).clamp(-1.0, 1.0);
+                theta = d.acos();
+                inv_sin = if theta > 1e-4 { 1.0 / theta.sin() } else { 0.0 };
+            }
+            let q = if inv_sin == 0.0 {
+                q0.lerp(q1, at.frac)
+            } else {
+                let (a, b) = (((1.0 - at.frac) * theta).sin() * inv_sin, (at.frac * theta).sin() * inv_sin);
+                Quat::from_vec4(glam::Vec4::from(q0) * a + glam::Vec4::from(q1) * b)
+            };
+            self.table.rotation[i] = Mat3::from_quat(q.normalize());
+        }
+        self.table.fill_simd();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::{Hand, Side};
+
+    #[test]
+    fn the_table_holds_the_curves_exactly_at_its_samples() {
+        let mut h = Hand::default_hand(Side::Right, 2000).unwrap();
+        for preset in ["rest", "fist", "victory"] {
+            h.set_preset(preset).unwrap();
+            h.update();
+            for s in h.sweeps() {
+                for i in (0..SAMPLES).step_by(7) {
+                    let exact = s.eval(SweepTable::t_of(i, 0.0));
+                    let (m, o) = s.table.frame(i, 0.0);
+                    assert!((o - exact.origin).length() < 1e-6, "{preset} {:?} sample {i}", s.digit);
+                    let r = Mat3::from_quat(exact.rotation);
+                    for (a, b) in [(m.x_axis, r.x_axis), (m.y_axis, r.y_axis), (m.z_axis, r.z_axis)] {
+                        assert!((a - b).length() < 1e-4, "{preset} {:?} sample {i}: {a} vs {b}", s.digit);
+                    }
+                }
+            }
         }
     }
 }

@@ -1,0 +1,88 @@
+//! Native benchmarks of one update, stage by stage and whole, on the
+//! default hand at about 7,500 vertices, at a fist (every stage busy).
+//! `cargo bench` (criterion). The Node/wasm table is `npm run bench`.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use glam::Vec3;
+use sweephand::geom::Frame;
+use sweephand::hand::binding;
+use sweephand::hand::mesh::{compute_normals, WeldMap};
+use sweephand::hand::skeleton::{BONE_COUNT, JOINT_COUNT};
+use sweephand::hand::skinning::Method;
+use sweephand::hand::{Hand, Side};
+
+fn hand_at_fist(resolution: u32) -> Hand {
+    let mut h = Hand::default_hand(Side::Right, resolution).expect("default hand");
+    h.set_preset("fist").unwrap();
+    h.update();
+    h
+}
+
+fn stages(c: &mut Criterion) {
+    let h = hand_at_fist(7500);
+    let rig = h.rig().clone();
+    let angles = *h.angles();
+    let mut frames = [Frame::IDENTITY; BONE_COUNT];
+    let mut joints = [Vec3::ZERO; JOINT_COUNT];
+    let mut g = c.benchmark_group("stage (default hand, 7,272 vertices, fist)");
+    g.bench_function("skeleton", |b| b.iter(|| rig.pose(&angles, &mut frames, &mut joints)));
+    rig.pose(&angles, &mut frames, &mut joints);
+    let mut sweeps = h.sweeps().clone();
+    let mut keys = Vec::with_capacity(12);
+    g.bench_function("sweep rebuild (5 sweeps, tabulated)", |b| {
+        b.iter(|| {
+            for s in &mut sweeps {
+                s.update(&rig, &frames, &joints, &mut keys);
+            }
+        })
+    });
+    let mut out = h.deformed().to_vec();
+    g.bench_function("vertex reconstruction and blending (Eq. 1)", |b| {
+        b.iter(|| binding::reconstruct(h.bindings(), &sweeps, &mut out))
+    });
+    let mut palm = h.palm().clone();
+    g.bench_function("palm surface and palm vertices (Eq. 2, lines)", |b| {
+        b.iter(|| palm.update(&angles, &frames, &rig.hand, &mut out))
+    });
+    let mut folding = h.folding().clone();
+    g.bench_function("folding at joints", |b| {
+        b.iter_batched_ref(|| out.clone(), |p| folding.apply(&rig, &frames, &sweeps, p), BatchSize::SmallInput)
+    });
+    let mut col = h.collisions().clone();
+    g.bench_function("collision detection", |b| b.iter(|| col.detect(&angles, &sweeps, &palm, true)));
+    g.bench_function("collision response", |b| {
+        b.iter_batched_ref(|| out.clone(), |p| col.respond(p), BatchSize::SmallInput)
+    });
+    let weld = WeldMap::new(&h.rest_mesh().positions);
+    let mut scratch = vec![Vec3::ZERO; out.len()];
+    let mut normals = vec![0.0f32; 3 * out.len()];
+    g.bench_function("normals", |b| {
+        b.iter(|| compute_normals(&out, h.indices(), &weld, &mut scratch, &mut normals))
+    });
+    g.finish();
+}
+
+fn whole(c: &mut Criterion) {
+    let mut g = c.benchmark_group("update()");
+    for res in [7500u32, 30000] {
+        let mut h = hand_at_fist(res);
+        let n = h.vertex_count();
+        g.bench_function(format!("all features, {n} vertices"), |b| b.iter(|| h.update()));
+        for (name, v) in [("palmSurface", 0.0), ("foldAtJoints", 0.0), ("resolveCollisions", 0.0)] {
+            h.set_option(name, v).unwrap();
+        }
+        g.bench_function(format!("sweeps only, {n} vertices"), |b| b.iter(|| h.update()));
+        h.set_method(Method::Lbs);
+        g.bench_function(format!("LBS, {n} vertices"), |b| b.iter(|| h.update()));
+        h.set_method(Method::Dqs);
+        g.bench_function(format!("DQS, {n} vertices"), |b| b.iter(|| h.update()));
+    }
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(40).measurement_time(std::time::Duration::from_secs(2)).warm_up_time(std::time::Duration::from_millis(500));
+    targets = stages, whole
+}
+criterion_main!(benches);
