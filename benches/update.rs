@@ -54,7 +54,7 @@ fn stages(c: &mut Criterion) {
         b.iter_batched_ref(|| out.clone(), |p| col.respond(p), BatchSize::SmallInput)
     });
     let weld = WeldMap::new(&h.rest_mesh().positions);
-    let mut scratch = vec![Vec3::ZERO; out.len()];
+    let mut scratch = vec![glam::Vec3A::ZERO; out.len()];
     let mut normals = vec![0.0f32; 3 * out.len()];
     g.bench_function("normals", |b| {
         b.iter(|| compute_normals(&out, h.indices(), &weld, &mut scratch, &mut normals))

@@ -92,7 +92,7 @@ pub struct Hand {
     joints: [Vec3; JOINT_COUNT],
     keys: Vec<Frame>,
     deformed: Vec<Vec3>,
-    scratch: Vec<Vec3>,
+    scratch: Vec<glam::Vec3A>,
     positions: Vec<f32>,
     normals: Vec<f32>,
     joint_positions: Vec<f32>,
@@ -156,7 +156,7 @@ impl Hand {
             &mesh.positions,
             &mesh.indices,
             &weld,
-            &mut vec![Vec3::ZERO; n],
+            &mut vec![glam::Vec3A::ZERO; n],
             &mut rest_normals,
         );
         let palm = Palm::new(&mesh, &rig, &bindings, &rest_normals)?;
@@ -187,7 +187,7 @@ impl Hand {
             joints: [Vec3::ZERO; JOINT_COUNT],
             keys: Vec::with_capacity(12),
             deformed: vec![Vec3::ZERO; n],
-            scratch: vec![Vec3::ZERO; n],
+            scratch: vec![glam::Vec3A::ZERO; n],
             positions: vec![0.0; 3 * n],
             normals: vec![0.0; 3 * n],
             joint_positions: vec![0.0; 3 * JOINT_COUNT],

@@ -4,7 +4,7 @@
 //! as duplicated vertices); [`WeldMap`] groups vertices that share a position
 //! so that normals are smooth across seams.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec3A};
 
 use super::error::HandError;
 use super::skeleton::JOINT_COUNT;
@@ -169,43 +169,46 @@ impl WeldMap {
 
 /// Area-weighted smooth vertex normals of `positions`, written into `out`
 /// (three floats a vertex). Vertices that share a position (per `weld`) get
-/// the same normal. Allocates nothing: `scratch` must hold one `Vec3` a
+/// the same normal. Allocates nothing: `scratch` must hold one `Vec3A` a
 /// vertex.
 pub fn compute_normals(
     positions: &[Vec3],
     indices: &[u32],
     weld: &WeldMap,
-    scratch: &mut [Vec3],
+    scratch: &mut [Vec3A],
     out: &mut [f32],
 ) {
     debug_assert_eq!(scratch.len(), positions.len());
     debug_assert_eq!(out.len(), positions.len() * 3);
-    scratch.fill(Vec3::ZERO);
+    scratch.fill(Vec3A::ZERO);
+    let at = |i: usize| Vec3A::from(positions[i]);
     if weld.is_identity() {
         // No seams: no indirection (the default hand).
         for tri in indices.chunks_exact(3) {
             let (a, b, d) = (tri[0] as usize, tri[1] as usize, tri[2] as usize);
-            let n = (positions[b] - positions[a]).cross(positions[d] - positions[a]);
+            let pa = at(a);
+            // The cross product's length is twice the area: area weighting for free.
+            let n = (at(b) - pa).cross(at(d) - pa);
             scratch[a] += n;
             scratch[b] += n;
             scratch[d] += n;
         }
         for (o, n) in out.chunks_exact_mut(3).zip(scratch.iter()) {
-            o.copy_from_slice(&n.normalize_or(Vec3::Y).to_array());
+            o.copy_from_slice(&n.normalize_or(Vec3A::Y).to_array());
         }
         return;
     }
     let c = &weld.canonical;
     for tri in indices.chunks_exact(3) {
         let (a, b, d) = (tri[0] as usize, tri[1] as usize, tri[2] as usize);
-        // The cross product's length is twice the area: area weighting for free.
-        let n = (positions[b] - positions[a]).cross(positions[d] - positions[a]);
+        let pa = at(a);
+        let n = (at(b) - pa).cross(at(d) - pa);
         scratch[c[a] as usize] += n;
         scratch[c[b] as usize] += n;
         scratch[c[d] as usize] += n;
     }
     for (i, o) in out.chunks_exact_mut(3).enumerate() {
-        let n = scratch[c[i] as usize].normalize_or(Vec3::Y);
+        let n = scratch[c[i] as usize].normalize_or(Vec3A::Y);
         o.copy_from_slice(&n.to_array());
     }
 }
@@ -226,7 +229,7 @@ mod tests {
     fn normals_point_outward_on_a_tetrahedron() {
         let m = tetra();
         let weld = WeldMap::new(&m.positions);
-        let mut scratch = vec![Vec3::ZERO; 4];
+        let mut scratch = vec![Vec3A::ZERO; 4];
         let mut out = vec![0.0; 12];
         compute_normals(&m.positions, &m.indices, &weld, &mut scratch, &mut out);
         let centre = Vec3::splat(0.25);
@@ -253,7 +256,7 @@ mod tests {
         let mut m = tetra();
         m.mirror_x();
         let weld = WeldMap::new(&m.positions);
-        let mut scratch = vec![Vec3::ZERO; 4];
+        let mut scratch = vec![Vec3A::ZERO; 4];
         let mut out = vec![0.0; 12];
         compute_normals(&m.positions, &m.indices, &weld, &mut scratch, &mut out);
         let centre = Vec3::new(-0.25, 0.25, 0.25);
