@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion_group! makes an undocumented function
 //! Native benchmarks of one update, stage by stage and whole, on the
 //! default hand at about 7,500 vertices, at a fist (every stage busy).
 //! `cargo bench` (criterion). The Node/wasm table is `npm run bench`.

@@ -254,5 +254,16 @@ const lines = [
   `\`.wasm\`: ${wasm.length.toLocaleString('en')} bytes raw, ${gzipSync(wasm, { level: 9 }).length.toLocaleString('en')} gzip.`,
   '',
 ];
-if (!QUICK) writeFileSync(join(ROOT, 'docs', 'benchmarks.md'), lines.join('\n'));
+// What follows the notes marker in docs/benchmarks.md is written by hand
+// (the native stages, what was tried) and kept.
+const DOC = join(ROOT, 'docs', 'benchmarks.md');
+const MARK = '<!-- notes: kept by npm run bench -->';
+let notes = '';
+try {
+  const old = readFileSync(DOC, 'utf8');
+  if (old.includes(MARK)) notes = old.slice(old.indexOf(MARK));
+} catch {
+  // no file yet
+}
+if (!QUICK) writeFileSync(DOC, lines.join('\n') + (notes ? `\n${notes}` : '\n'));
 console.log(lines.join('\n'));
