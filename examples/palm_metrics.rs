@@ -7,6 +7,7 @@
 //! Run: `cargo run --release --example palm_metrics`.
 use glam::Vec3;
 use sweephand::hand::{Hand, Side};
+use sweephand::quality::PalmFlesh;
 
 fn main() {
     let webxr = std::fs::read(concat!(
@@ -19,7 +20,6 @@ fn main() {
         ("webxr", Hand::from_glb(&webxr).unwrap()),
     ] {
         h.clear_palm_lines();
-        let z = h.rig().hand.z_axis();
         let rest = h.rest_mesh().positions.clone();
         let n = rest.len();
         let mut palm = vec![false; n];
@@ -36,35 +36,10 @@ fn main() {
                 }
             }
         }
-        // Crush: the depth of flesh between each finger's metacarpal and
-        // the palmar skin just short of its MCP joint (palm vertices within
-        // 10 mm of the metacarpal's line, 5 to 20 mm short of the MCP).
-        let j = h.rig().rest_joints;
-        let bones = [(5usize, 6usize), (10, 11), (15, 16), (20, 21)];
-        let mut near: Vec<(usize, usize)> = Vec::new();
-        for (k, &(c, m)) in bones.iter().enumerate() {
-            let (a, b) = (j.positions[c], j.positions[m]);
-            let axis = (b - a).normalize();
-            for v in (0..n).filter(|&v| palm[v]) {
-                let s = (rest[v] - b).dot(axis);
-                let off = rest[v] - b - axis * s;
-                let lateral = (off - z * off.dot(z)).length();
-                if s < -0.005 && s > -0.02 && lateral < 0.01 {
-                    near.push((k, v));
-                }
-            }
-        }
-        let depth = |p: &[Vec3], frames: &[sweephand::geom::Frame]| -> f32 {
-            near.iter()
-                .map(|&(k, v)| {
-                    let f = frames[3 + 4 * k];
-                    let local = f.to_local(p[v]);
-                    (local.x * local.x + local.z * local.z).sqrt()
-                })
-                .fold(f32::INFINITY, f32::min)
-        };
-        let rest_frames = h.rig().rest_frames;
-        let thinnest_rest = depth(&rest, &rest_frames);
+        // Crush: the thinnest flesh between a metacarpal and the palmar
+        // skin just short of its MCP (the quality metrics' measure).
+        let flesh = PalmFlesh::new(&h);
+        let thinnest_rest = flesh.rest_depth();
         h.set_preset("fist").unwrap();
         // The palm stage alone: folding and the collision response (which
         // presses the fingertips into the palm) come after it.
@@ -103,7 +78,7 @@ fn main() {
         println!(
             "{name}: {} palm vertices ({} on the border); thinnest flesh between a metacarpal and the palmar skin short of its MCP: rest {:.1} mm, fist sweeps alone {:.1} mm, fist with palm surface {:.1} mm; border step at fist: max {:.2} mm, mean {:.2} mm",
             h.palm().vertex_count(), border.iter().filter(|b| **b).count(),
-            thinnest_rest * 1e3, depth(&sweeps, &frames) * 1e3, depth(&surf, &frames) * 1e3, step * 1e3, mean_step * 1e3
+            thinnest_rest * 1e3, flesh.depth(&sweeps, &frames) * 1e3, flesh.depth(&surf, &frames) * 1e3, step * 1e3, mean_step * 1e3
         );
     }
 }
