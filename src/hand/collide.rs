@@ -1061,14 +1061,10 @@ impl Collisions {
         let mut moved = 0;
         let base = self.spheres.len();
         for (prim, acc) in self.accum.iter().enumerate() {
-            let (list, reach) = if prim < base {
-                (self.sphere_vertices.get(prim), self.spheres[prim].radius)
-            } else {
-                (
-                    self.plane_vertices.get(prim - base),
-                    self.planes[prim - base].half,
-                )
-            };
+            // The separating planes of this primitive, one per part it
+            // touches: `(n, n·point, point, most it may push, strength)`.
+            let mut active = [(Vec3::ZERO, 0.0f32, Vec3::ZERO, 0.0f32, 0.0f32); PARTS];
+            let mut count = 0;
             for a in acc {
                 if a.weight <= 0.0 || a.strength <= 0.0 {
                     continue;
@@ -1078,22 +1074,40 @@ impl Collisions {
                 if n == Vec3::ZERO {
                     continue;
                 }
-                // The primitive's skin belongs on the side `n` points away from.
-                for &v in list {
-                    let p = &mut positions[v as usize];
-                    // Its side is the one `n` points away from.
-                    // Never farther than the primitives overlap (plus the
-                    // soft zone): skin far past the plane lies there for
-                    // another reason (the plane stands for a small disc or
-                    // sphere, or the primitives only near each other), and
-                    // pushing it all the way would flatten the part.
-                    let push = soft_push(-(*p - point).dot(n)).min((a.reach - MARGIN).max(0.0) + SOFT);
+                // Never farther than the primitives overlap (plus the soft
+                // zone): skin far past the plane lies there for another
+                // reason (the plane stands for a small disc or sphere, or the
+                // primitives only near each other), and pushing it all the
+                // way would flatten the part.
+                let limit = (a.reach - MARGIN).max(0.0) + SOFT;
+                active[count] = (n, n.dot(point), point, limit, a.strength);
+                count += 1;
+            }
+            if count == 0 {
+                continue;
+            }
+            let (list, reach) = if prim < base {
+                (self.sphere_vertices.get(prim), self.spheres[prim].radius)
+            } else {
+                (
+                    self.plane_vertices.get(prim - base),
+                    self.planes[prim - base].half,
+                )
+            };
+            // One pass over the primitive's skin for all its planes; each
+            // vertex meets them in the same order as plane by plane.
+            for &v in list {
+                let p = &mut positions[v as usize];
+                for &(n, d0, point, limit, strength) in &active[..count] {
+                    // The primitive's skin belongs on the side `n` points
+                    // away from: its height there is `n·point − n·p`.
+                    let push = soft_push(d0 - n.dot(*p)).min(limit);
                     if push <= 0.0 {
                         continue;
                     }
                     let fade = 1.0 - smoothstep(((*p - point).length() - reach) / reach);
                     if fade > 0.0 {
-                        *p -= n * (push * fade * a.strength);
+                        *p -= n * (push * fade * strength);
                         moved += 1;
                     }
                 }

@@ -152,9 +152,12 @@ pub fn export_glb(hand: &Hand, skinned: bool) -> Vec<u8> {
         let ibm: Vec<f32> = world
             .iter()
             .flat_map(|f| {
-                Mat4::from_rotation_translation(f.rotation, f.origin)
-                    .inverse()
-                    .to_cols_array()
+                // The inverse of a rigid frame, built as one (rotation⁻¹ and
+                // −rotation⁻¹·origin), so its last row is exactly 0 0 0 1 as
+                // glTF requires, whatever the float arithmetic (a general
+                // 4 × 4 inverse in SIMD gives 0.99999988).
+                let inv = f.rotation.inverse();
+                Mat4::from_rotation_translation(inv, -(inv * f.origin)).to_cols_array()
             })
             .collect();
         let v = bin.view(&f32_bytes(ibm), None);
