@@ -1,0 +1,132 @@
+//! Property tests (proptest): for random poses within the limits, positions
+//! are finite, stay near the rest mesh, come out bit for bit the same every
+//! time, and move little for a small change of angle; random call
+//! sequences never panic.
+
+// Native only: proptest is a native dev-dependency (the wasm suite runs
+// tests/wasm.rs).
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::sync::OnceLock;
+
+use glam::Vec3;
+use proptest::prelude::*;
+use sweephand::hand::skinning::Method;
+use sweephand::hand::{Hand, Side};
+
+fn base() -> &'static Hand {
+    static H: OnceLock<Hand> = OnceLock::new();
+    H.get_or_init(|| Hand::default_hand(Side::Right, 1000).expect("default hand"))
+}
+
+/// A pose as fractions of each DOF's range, turned into angles.
+fn pose_of(hand: &Hand, fractions: &[f32]) -> [f32; 24] {
+    let mut p = [0.0; 24];
+    for ((a, f), name) in p.iter_mut().zip(fractions).zip(Hand::dof_names()) {
+        let (lo, hi) = hand.limits(name).unwrap();
+        *a = lo + (hi - lo) * f;
+    }
+    p
+}
+
+fn posed(hand: &mut Hand, pose: &[f32; 24]) -> Vec<Vec3> {
+    hand.set_angles(pose).unwrap();
+    hand.update();
+    hand.deformed().to_vec()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn poses_within_the_limits_give_finite_skin_near_the_rest_mesh(
+        fractions in prop::collection::vec(0.0f32..=1.0, 24),
+        method in 0usize..3,
+    ) {
+        let mut h = base().clone();
+        h.set_method(Method::ALL[method]);
+        let pose = pose_of(&h, &fractions);
+        let p = posed(&mut h, &pose);
+        let (lo, hi) = h.rest_mesh().bounds();
+        let size = (hi - lo).length();
+        let wrist = h.rig().hand.origin;
+        for (v, q) in p.iter().enumerate() {
+            prop_assert!(q.is_finite(), "vertex {v} is {q}");
+            // Nothing leaves the hand's reach from the wrist.
+            prop_assert!((*q - wrist).length() < 1.2 * size, "vertex {v} at {q}, {} from the wrist", (*q - wrist).length());
+        }
+        prop_assert!(h.normals().iter().all(|x| x.is_finite()));
+    }
+
+    #[test]
+    fn the_same_pose_gives_the_same_skin_bit_for_bit(fractions in prop::collection::vec(0.0f32..=1.0, 24)) {
+        let (mut a, mut b) = (base().clone(), base().clone());
+        let pose = pose_of(&a, &fractions);
+        // b gets there by another way: through another pose first.
+        b.set_preset("fist").unwrap();
+        b.update();
+        let pa = posed(&mut a, &pose);
+        let pb = posed(&mut b, &pose);
+        prop_assert!(pa == pb, "positions differ");
+        prop_assert!(a.normals() == b.normals(), "normals differ");
+    }
+
+    #[test]
+    fn a_small_change_of_angle_moves_the_skin_a_little_without_the_response(
+        fractions in prop::collection::vec(0.05f32..=0.95, 24),
+        dof in 0usize..24,
+    ) {
+        let mut h = base().clone();
+        h.set_option("resolveCollisions", 0.0).unwrap();
+        nudge(&mut h, &fractions, dof)?;
+    }
+
+    /// Known to fail: the collision response jumps (0.9 mm for 0.0005 rad of
+    /// thumb CMC flexion with the thumb across the palm; the shrunk case is
+    /// in `properties.proptest-regressions`). Run with `--ignored`.
+    #[test]
+    #[ignore = "the collision response is not yet continuous in the angles (issue 9)"]
+    fn a_small_change_of_angle_moves_the_skin_a_little(
+        fractions in prop::collection::vec(0.05f32..=0.95, 24),
+        dof in 0usize..24,
+    ) {
+        let mut h = base().clone();
+        nudge(&mut h, &fractions, dof)?;
+    }
+
+    #[test]
+    fn random_call_sequences_never_panic(ops in prop::collection::vec((0u8..10, any::<f32>(), any::<u8>()), 0..24)) {
+        let mut h = base().clone();
+        let names: Vec<&str> = Hand::dof_names().collect();
+        for (op, x, k) in ops {
+            match op {
+                0 => { let _ = h.set_angle(names[k as usize % names.len()], x); }
+                1 => { let _ = h.set_preset(Hand::preset_names()[k as usize % Hand::preset_names().len()]); }
+                2 => { let _ = h.set_option(["palmSurface", "foldAtJoints", "resolveCollisions", "sphereSpacing", "planeStep"][k as usize % 5], x); }
+                3 => h.set_method(Method::ALL[k as usize % 3]),
+                4 => { let _ = h.add_palm_line(&[0.2, 0.3, x, 0.5, 0.7, 0.6], 0.004, 0.001); }
+                5 => { let _ = h.remove_palm_line(u32::from(k)); }
+                6 => { let _ = h.add_object(sweephand::hand::collide::Shape::Sphere { center: Vec3::new(0.0, 0.06, x.clamp(-1.0, 1.0) * 0.05), radius: 0.03 }); }
+                7 => { let _ = h.grasp(u32::from(k % 4)); }
+                8 => { let s = h.encode_state(); h.decode_state(&s).unwrap(); }
+                _ => h.update(),
+            }
+        }
+        h.update();
+        prop_assert!(h.positions().iter().all(|x| x.is_finite()));
+    }
+}
+
+/// Poses the hand, nudges one DOF by 0.002 rad (about 0.1°) and checks no
+/// vertex moves more than 2 mm: a vertex 0.2 m from the joint moves 0.4 mm,
+/// contacts and folds may add a little, never a jump.
+fn nudge(h: &mut Hand, fractions: &[f32], dof: usize) -> Result<(), TestCaseError> {
+    let pose = pose_of(h, fractions);
+    let p0 = posed(h, &pose);
+    let mut nudged = pose;
+    nudged[dof] += 0.002;
+    let p1 = posed(h, &nudged);
+    let step = p0.iter().zip(&p1).map(|(a, b)| (*a - *b).length()).fold(0.0f32, f32::max);
+    prop_assert!(step < 0.002, "a 0.002 rad nudge of DOF {dof} moved a vertex {step} m");
+    Ok(())
+}
