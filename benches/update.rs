@@ -26,7 +26,9 @@ fn stages(c: &mut Criterion) {
     let mut frames = [Frame::IDENTITY; BONE_COUNT];
     let mut joints = [Vec3::ZERO; JOINT_COUNT];
     let mut g = c.benchmark_group("stage (default hand, 7,272 vertices, fist)");
-    g.bench_function("skeleton", |b| b.iter(|| rig.pose(&angles, &mut frames, &mut joints)));
+    g.bench_function("skeleton", |b| {
+        b.iter(|| rig.pose(&angles, &mut frames, &mut joints))
+    });
     rig.pose(&angles, &mut frames, &mut joints);
     let mut sweeps = h.sweeps().clone();
     let mut keys = Vec::with_capacity(12);
@@ -47,10 +49,16 @@ fn stages(c: &mut Criterion) {
     });
     let mut folding = h.folding().clone();
     g.bench_function("folding at joints", |b| {
-        b.iter_batched_ref(|| out.clone(), |p| folding.apply(&rig, &frames, &sweeps, p), BatchSize::SmallInput)
+        b.iter_batched_ref(
+            || out.clone(),
+            |p| folding.apply(&rig, &frames, &sweeps, p),
+            BatchSize::SmallInput,
+        )
     });
     let mut col = h.collisions().clone();
-    g.bench_function("collision detection", |b| b.iter(|| col.detect(&angles, &sweeps, &palm, true)));
+    g.bench_function("collision detection", |b| {
+        b.iter(|| col.detect(&angles, &sweeps, &palm, true))
+    });
     g.bench_function("collision response", |b| {
         b.iter_batched_ref(|| out.clone(), |p| col.respond(p), BatchSize::SmallInput)
     });
@@ -68,11 +76,19 @@ fn whole(c: &mut Criterion) {
     for res in [7500u32, 30000] {
         let mut h = hand_at_fist(res);
         let n = h.vertex_count();
-        g.bench_function(format!("all features, {n} vertices"), |b| b.iter(|| h.update()));
-        for (name, v) in [("palmSurface", 0.0), ("foldAtJoints", 0.0), ("resolveCollisions", 0.0)] {
+        g.bench_function(format!("all features, {n} vertices"), |b| {
+            b.iter(|| h.update())
+        });
+        for (name, v) in [
+            ("palmSurface", 0.0),
+            ("foldAtJoints", 0.0),
+            ("resolveCollisions", 0.0),
+        ] {
             h.set_option(name, v).unwrap();
         }
-        g.bench_function(format!("sweeps only, {n} vertices"), |b| b.iter(|| h.update()));
+        g.bench_function(format!("sweeps only, {n} vertices"), |b| {
+            b.iter(|| h.update())
+        });
         h.set_method(Method::Lbs);
         g.bench_function(format!("LBS, {n} vertices"), |b| b.iter(|| h.update()));
         h.set_method(Method::Dqs);

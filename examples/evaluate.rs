@@ -11,7 +11,16 @@ use sweephand::hand::skinning::Method;
 use sweephand::hand::{Hand, Side};
 use sweephand::quality::{edge_stretch, intersect, twist_tests, PalmFlesh, Regions, TwistGauge};
 
-const PRESETS: [&str; 8] = ["flat", "relaxed", "fist", "victory", "point", "ok", "pinch", "thumbs-up"];
+const PRESETS: [&str; 8] = [
+    "flat",
+    "relaxed",
+    "fist",
+    "victory",
+    "point",
+    "ok",
+    "pinch",
+    "thumbs-up",
+];
 
 fn hands() -> Vec<(&'static str, Hand)> {
     let webxr = std::fs::read(concat!(
@@ -20,7 +29,10 @@ fn hands() -> Vec<(&'static str, Hand)> {
     ))
     .expect("the WebXR hand in ../shared/hands/");
     vec![
-        ("default", Hand::default_hand(Side::Right, 7500).expect("default hand")),
+        (
+            "default",
+            Hand::default_hand(Side::Right, 7500).expect("default hand"),
+        ),
         ("webxr", Hand::from_glb(&webxr).expect("WebXR hand")),
     ]
 }
@@ -28,14 +40,22 @@ fn hands() -> Vec<(&'static str, Hand)> {
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let presets: &[&str] = if quick { &["fist"] } else { &PRESETS };
-    let angles: Vec<u32> = if quick { vec![0, 90, 180] } else { (0..=18).map(|k| k * 10).collect() };
+    let angles: Vec<u32> = if quick {
+        vec![0, 90, 180]
+    } else {
+        (0..=18).map(|k| k * 10).collect()
+    };
     let mut out = String::from("{\"hands\":[");
     for (hi, (name, mut h)) in hands().into_iter().enumerate() {
         let regions = Regions::new(&h);
         let flesh = PalmFlesh::new(&h);
         let rest = h.rest_mesh().positions.clone();
         let canon = intersect::weld(&rest);
-        let names: Vec<String> = regions.regions.iter().map(|r| format!("\"{}\"", r.name)).collect();
+        let names: Vec<String> = regions
+            .regions
+            .iter()
+            .map(|r| format!("\"{}\"", r.name))
+            .collect();
         let _ = write!(
             out,
             "{}{{\"name\":\"{name}\",\"vertices\":{},\"regions\":[{}],\"palmFleshMm\":{:.2},\"weightsFromFile\":{},\"methods\":[",
@@ -47,7 +67,12 @@ fn main() {
         );
         for (mi, m) in Method::ALL.into_iter().enumerate() {
             h.set_method(m);
-            let _ = write!(out, "{}{{\"method\":\"{}\",\"poses\":[", if mi > 0 { "," } else { "" }, m.name());
+            let _ = write!(
+                out,
+                "{}{{\"method\":\"{}\",\"poses\":[",
+                if mi > 0 { "," } else { "" },
+                m.name()
+            );
             for (pi, p) in presets.iter().enumerate() {
                 h.set_preset(p).expect("preset");
                 h.update();
@@ -66,7 +91,11 @@ fn main() {
                     st.p99,
                     st.min
                 );
-                eprintln!("{name} {} {p}: {pairs} pairs, crush {:.2} mm", m.name(), crush * 1e3);
+                eprintln!(
+                    "{name} {} {p}: {pairs} pairs, crush {:.2} mm",
+                    m.name(),
+                    crush * 1e3
+                );
             }
             out.push_str("],\"twist\":[");
             h.set_preset("rest").expect("rest");
@@ -84,7 +113,11 @@ fn main() {
                     "{}{{\"test\":\"{test}\",\"slices\":{},\"degrees\":[{}],\"radius\":[{}]}}",
                     if ti > 0 { "," } else { "" },
                     gauge.slice_count(),
-                    angles.iter().map(u32::to_string).collect::<Vec<_>>().join(","),
+                    angles
+                        .iter()
+                        .map(u32::to_string)
+                        .collect::<Vec<_>>()
+                        .join(","),
                     series.join(",")
                 );
             }

@@ -126,7 +126,14 @@ fn nudge(h: &mut Hand, fractions: &[f32], dof: usize) -> Result<(), TestCaseErro
     let mut nudged = pose;
     nudged[dof] += 0.002;
     let p1 = posed(h, &nudged);
-    let step = p0.iter().zip(&p1).map(|(a, b)| (*a - *b).length()).fold(0.0f32, f32::max);
-    prop_assert!(step < 0.002, "a 0.002 rad nudge of DOF {dof} moved a vertex {step} m");
+    let step = p0
+        .iter()
+        .zip(&p1)
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0f32, f32::max);
+    prop_assert!(
+        step < 0.002,
+        "a 0.002 rad nudge of DOF {dof} moved a vertex {step} m"
+    );
     Ok(())
 }

@@ -18,7 +18,10 @@ fn both() -> Vec<(&'static str, Hand)> {
 }
 
 fn max_gap(a: &[Vec3], b: &[Vec3]) -> f32 {
-    a.iter().zip(b).map(|(p, q)| (*p - *q).length()).fold(0.0, f32::max)
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (*p - *q).length())
+        .fold(0.0, f32::max)
 }
 
 #[test]
@@ -62,11 +65,20 @@ fn baselines_follow_the_bones_and_differ_from_each_other_where_joints_bend() {
     let tips = hand.joint_positions();
     let tip = Vec3::from_slice(&tips[3 * 9..3 * 9 + 3]); // index tip
     for (k, pts) in out.iter().enumerate() {
-        let nearest = pts.iter().map(|p| (*p - tip).length()).fold(f32::INFINITY, f32::min);
-        assert!(nearest < 0.015, "method {k}: nearest skin {nearest} m from the index tip");
+        let nearest = pts
+            .iter()
+            .map(|p| (*p - tip).length())
+            .fold(f32::INFINITY, f32::min);
+        assert!(
+            nearest < 0.015,
+            "method {k}: nearest skin {nearest} m from the index tip"
+        );
     }
     let lbs_dqs = max_gap(&out[1], &out[2]);
-    assert!(lbs_dqs > 1e-4 && lbs_dqs < 0.02, "LBS vs DQS differ by {lbs_dqs}");
+    assert!(
+        lbs_dqs > 1e-4 && lbs_dqs < 0.02,
+        "LBS vs DQS differ by {lbs_dqs}"
+    );
     assert!(max_gap(&out[0], &out[1]) > 1e-3);
     // Back to sweeps gives the sweeps' result again, bit for bit.
     hand.set_method(Method::Sweep);

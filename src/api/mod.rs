@@ -442,9 +442,7 @@ impl JsHand {
                 "fromGlb takes the file's bytes: a Uint8Array or an ArrayBuffer",
             ));
         };
-        Hand::from_glb(&data)
-            .map(JsHand::new)
-            .map_err(js_err)
+        Hand::from_glb(&data).map(JsHand::new).map_err(js_err)
     }
 
     /// `'left'` or `'right'`.
@@ -528,7 +526,11 @@ impl JsHand {
             )));
         }
         let before = self.hand().angle(name).map_err(js_err)?;
-        let set = self.shared.get_mut_quiet().set_angle(name, radians as f32).map_err(js_err)?;
+        let set = self
+            .shared
+            .get_mut_quiet()
+            .set_angle(name, radians as f32)
+            .map_err(js_err)?;
         // Setting what is already there changes nothing: no redraw, no
         // onChange (a viewer's onChange that writes a slider's value back
         // would otherwise loop).
@@ -621,7 +623,9 @@ impl JsHand {
     ) -> Result<(), JsError> {
         let name = &string_arg(&name, "the method")?;
         let m = crate::hand::skinning::Method::parse(name).ok_or_else(|| {
-            JsError::new(&format!("method must be 'sweep', 'lbs' or 'dqs', not {name:?}"))
+            JsError::new(&format!(
+                "method must be 'sweep', 'lbs' or 'dqs', not {name:?}"
+            ))
         })?;
         self.hand_mut().set_method(m);
         Ok(())
@@ -808,7 +812,9 @@ impl JsHand {
     ) -> Result<(), JsError> {
         let side = handedness(options)?;
         let points = float_points(&points)?;
-        self.hand_mut().set_from_landmarks(&points, side).map_err(js_err)
+        self.hand_mut()
+            .set_from_landmarks(&points, side)
+            .map_err(js_err)
     }
 
     /// Fits the angles to the 25 WebXR hand joints, in `XRHand` order: 75
@@ -822,7 +828,9 @@ impl JsHand {
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
         let side = handedness(options)?;
-        self.hand_mut().set_from_xr_joints(poses, side).map_err(js_err)
+        self.hand_mut()
+            .set_from_xr_joints(poses, side)
+            .map_err(js_err)
     }
 
     /// The posed hand (as of the last `update()`) as a glTF 2.0 binary:
@@ -887,7 +895,9 @@ impl JsHand {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         let width = number_field(&o, "width", crate::hand::deform::CREASE_WIDTH)?;
         let depth = number_field(&o, "depth", crate::hand::deform::CREASE_DEPTH)?;
-        self.hand_mut().add_palm_line(uv, width, depth).map_err(js_err)
+        self.hand_mut()
+            .add_palm_line(uv, width, depth)
+            .map_err(js_err)
     }
 
     /// Removes a palm line by id. Throws for an unknown id.

@@ -157,7 +157,10 @@ impl WeldMap {
             start = end;
         }
         let identity = canonical.iter().enumerate().all(|(i, &c)| c as usize == i);
-        Self { canonical, identity }
+        Self {
+            canonical,
+            identity,
+        }
     }
 
     /// True when no two vertices share a position.

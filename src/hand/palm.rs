@@ -595,9 +595,17 @@ impl Palm {
     /// Adds a line whose points are already resampled (a decoded state):
     /// kept as they are, clipped into `[0, 1]²`, so encoding the hand again
     /// gives the same string.
-    pub fn add_line_as_is(&mut self, points: &[Vec2], width: f32, depth: f32) -> Result<u32, HandError> {
+    pub fn add_line_as_is(
+        &mut self,
+        points: &[Vec2],
+        width: f32,
+        depth: f32,
+    ) -> Result<u32, HandError> {
         Self::check_line(points, width, depth)?;
-        let points = points.iter().map(|p| p.clamp(Vec2::ZERO, Vec2::ONE)).collect();
+        let points = points
+            .iter()
+            .map(|p| p.clamp(Vec2::ZERO, Vec2::ONE))
+            .collect();
         Ok(self.push_line(points, width, depth))
     }
 

@@ -173,7 +173,12 @@ impl Skinning {
     /// Skinning with the file's weights when there are some for every
     /// vertex, else weights derived from the binding.
     #[must_use]
-    pub fn new(file: Option<&SkinWeights>, bindings: &Bindings, sweeps: &[Sweep; 5], n: usize) -> Skinning {
+    pub fn new(
+        file: Option<&SkinWeights>,
+        bindings: &Bindings,
+        sweeps: &[Sweep; 5],
+        n: usize,
+    ) -> Skinning {
         let usable = file.filter(|w| w.joints.len() == n && w.weights.len() == n);
         let (weights, from_file) = match usable {
             Some(w) => (w.clone(), true),

@@ -203,7 +203,12 @@ impl Sweep {
                 let t = SweepTable::t_of(i, 0.0);
                 let (span, basis) = sweep.trajectory.basis(t);
                 let (segment, frac) = sweep.orientation.segment_of(t);
-                SampleAt { span, basis, segment, frac }
+                SampleAt {
+                    span,
+                    basis,
+                    segment,
+                    frac,
+                }
             })
             .collect();
         sweep.tabulate();
@@ -270,11 +275,13 @@ impl Sweep {
     fn tabulate(&mut self) {
         let keys = self.orientation.keys();
         let mut seg = usize::MAX;
-        let (mut q0, mut q1, mut theta, mut inv_sin) = (Quat::IDENTITY, Quat::IDENTITY, 0.0f32, 0.0f32);
+        let (mut q0, mut q1, mut theta, mut inv_sin) =
+            (Quat::IDENTITY, Quat::IDENTITY, 0.0f32, 0.0f32);
         for (i, at) in self.samples.iter().enumerate() {
             self.table.origin[i] = self.trajectory.combine(at.span, &at.basis);
             if !self.orientation.is_piecewise_slerp() {
-                self.table.rotation[i] = Mat3::from_quat(self.orientation.eval(SweepTable::t_of(i, 0.0)));
+                self.table.rotation[i] =
+                    Mat3::from_quat(self.orientation.eval(SweepTable::t_of(i, 0.0)));
                 continue;
             }
             if at.segment != seg {
@@ -288,7 +295,10 @@ impl Sweep {
             let q = if inv_sin == 0.0 {
                 q0.lerp(q1, at.frac)
             } else {
-                let (a, b) = (((1.0 - at.frac) * theta).sin() * inv_sin, (at.frac * theta).sin() * inv_sin);
+                let (a, b) = (
+                    ((1.0 - at.frac) * theta).sin() * inv_sin,
+                    (at.frac * theta).sin() * inv_sin,
+                );
                 Quat::from_vec4(glam::Vec4::from(q0) * a + glam::Vec4::from(q1) * b)
             };
             self.table.rotation[i] = Mat3::from_quat(q.normalize());
@@ -312,10 +322,22 @@ mod tests {
                 for i in (0..SAMPLES).step_by(7) {
                     let exact = s.eval(SweepTable::t_of(i, 0.0));
                     let (m, o) = s.table.frame(i, 0.0);
-                    assert!((o - exact.origin).length() < 1e-6, "{preset} {:?} sample {i}", s.digit);
+                    assert!(
+                        (o - exact.origin).length() < 1e-6,
+                        "{preset} {:?} sample {i}",
+                        s.digit
+                    );
                     let r = Mat3::from_quat(exact.rotation);
-                    for (a, b) in [(m.x_axis, r.x_axis), (m.y_axis, r.y_axis), (m.z_axis, r.z_axis)] {
-                        assert!((a - b).length() < 1e-4, "{preset} {:?} sample {i}: {a} vs {b}", s.digit);
+                    for (a, b) in [
+                        (m.x_axis, r.x_axis),
+                        (m.y_axis, r.y_axis),
+                        (m.z_axis, r.z_axis),
+                    ] {
+                        assert!(
+                            (a - b).length() < 1e-4,
+                            "{preset} {:?} sample {i}: {a} vs {b}",
+                            s.digit
+                        );
                     }
                 }
             }

@@ -119,7 +119,11 @@ impl Regions {
                 let id = names.len();
                 names.push(format!("{}.{seg}", d.name()));
                 let lo = s.joint_param(k);
-                let hi = if k + 1 >= last { f32::INFINITY } else { s.joint_param(k + 1) };
+                let hi = if k + 1 >= last {
+                    f32::INFINITY
+                } else {
+                    s.joint_param(k + 1)
+                };
                 for v in 0..n {
                     if b.primary[v] != d {
                         continue;
@@ -142,7 +146,11 @@ impl Regions {
         // A vertex takes the label of its weld representative.
         let mut regions: Vec<Region> = names
             .into_iter()
-            .map(|name| Region { name, tris: Vec::new(), loops: Vec::new() })
+            .map(|name| Region {
+                name,
+                tris: Vec::new(),
+                loops: Vec::new(),
+            })
             .collect();
         for t in hand.indices().chunks_exact(3) {
             let l = [label_of(t[0]), label_of(t[1]), label_of(t[2])];
@@ -154,14 +162,21 @@ impl Regions {
         }
         regions.push(Region {
             name: "hand".to_string(),
-            tris: hand.indices().chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+            tris: hand
+                .indices()
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]])
+                .collect(),
             loops: Vec::new(),
         });
         for r in &mut regions {
             r.loops = boundary_loops(&r.tris, &canon);
         }
         let rest_volumes = regions.iter().map(|r| r.volume(rest)).collect();
-        Regions { regions, rest_volumes }
+        Regions {
+            regions,
+            rest_volumes,
+        }
     }
 
     /// Volume ratio, posed over rest, of every region for these positions.
@@ -332,8 +347,17 @@ pub fn edge_stretch(rest: &[Vec3], posed: &[Vec3], indices: &[u32]) -> Stretch {
         .map(|&(a, b, l0)| (posed[a] - posed[b]).length() / l0)
         .collect();
     ratios.sort_by(f32::total_cmp);
-    let at = |q: f32| ratios.get(((ratios.len() as f32 - 1.0) * q) as usize).copied().unwrap_or(1.0);
-    Stretch { max: at(1.0), p99: at(0.99), min: at(0.0) }
+    let at = |q: f32| {
+        ratios
+            .get(((ratios.len() as f32 - 1.0) * q) as usize)
+            .copied()
+            .unwrap_or(1.0)
+    };
+    Stretch {
+        max: at(1.0),
+        p99: at(0.99),
+        min: at(0.0),
+    }
 }
 
 /// The two twist tests: (name, bone turned).
@@ -384,7 +408,11 @@ impl TwistGauge {
             }
         }
         slices.retain(|s| s.len() >= 6);
-        let mut g = TwistGauge { bone, slices, rest: Vec::new() };
+        let mut g = TwistGauge {
+            bone,
+            slices,
+            rest: Vec::new(),
+        };
         g.rest = g.radii(rest, &rig.rest_frames[bone]);
         g
     }

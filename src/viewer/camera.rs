@@ -117,7 +117,11 @@ impl Camera {
     pub fn frame(&mut self, lo: Vec3, hi: Vec3) {
         let ext = hi - lo;
         let upright = ext.y >= ext.x.max(ext.z) * 0.8;
-        let base = if ext.z <= ext.x { 0.0 } else { 90f32.to_radians() };
+        let base = if ext.z <= ext.x {
+            0.0
+        } else {
+            90f32.to_radians()
+        };
         self.home = (
             base + 22f32.to_radians(),
             if upright { 14f32 } else { 38f32 }.to_radians(),
@@ -257,7 +261,10 @@ impl View {
     /// display frame.
     #[must_use]
     pub fn ray(&self, px: Vec2) -> (Vec3, Vec3) {
-        let ndc = Vec2::new(px.x / self.size.x * 2.0 - 1.0, 1.0 - px.y / self.size.y * 2.0);
+        let ndc = Vec2::new(
+            px.x / self.size.x * 2.0 - 1.0,
+            1.0 - px.y / self.size.y * 2.0,
+        );
         let inv = self.view_proj.inverse();
         let far = inv.project_point3(ndc.extend(1.0));
         (self.eye, (far - self.eye).normalize_or_zero())
@@ -300,7 +307,10 @@ mod tests {
                     if corner & 4 == 0 { -0.02 } else { 0.02 },
                 );
                 let (px, z) = v.project(p).unwrap();
-                assert!(px.x > 0.0 && px.x < size.x && px.y > 0.0 && px.y < size.y, "{px} in {size}");
+                assert!(
+                    px.x > 0.0 && px.x < size.x && px.y > 0.0 && px.y < size.y,
+                    "{px} in {size}"
+                );
                 assert!(z > -1.0 && z < 1.0);
             }
         }
@@ -315,7 +325,10 @@ mod tests {
         let v = c.view(size);
         c.pan_by(Vec2::new(30.0, -20.0), &v);
         let after = c.view(size).project(p).unwrap().0;
-        assert!((after - before - Vec2::new(30.0, -20.0)).length() < 1.0, "{before} → {after}");
+        assert!(
+            (after - before - Vec2::new(30.0, -20.0)).length() < 1.0,
+            "{before} → {after}"
+        );
     }
 
     #[test]
@@ -333,7 +346,9 @@ mod tests {
     fn upright_frame_stands_a_lying_hand_up() {
         // A right hand lying palm down: fingers along −Z, thumb toward −X.
         let mut joints = [0.0f32; 75];
-        let mut put = |id: JointId, p: Vec3| joints[3 * id.index()..3 * id.index() + 3].copy_from_slice(&p.to_array());
+        let mut put = |id: JointId, p: Vec3| {
+            joints[3 * id.index()..3 * id.index() + 3].copy_from_slice(&p.to_array())
+        };
         put(JointId::Wrist, Vec3::new(0.2, 1.0, 0.0));
         put(JointId::MiddleMcp, Vec3::new(0.2, 1.0, -0.09));
         put(JointId::IndexMcp, Vec3::new(0.18, 1.0, -0.085));

@@ -23,7 +23,10 @@ struct Prog {
 
 impl Prog {
     fn u(&self, name: &str) -> Option<&WebGlUniformLocation> {
-        self.uniforms.iter().find(|(n, _)| n == name).map(|(_, l)| l)
+        self.uniforms
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, l)| l)
     }
 }
 
@@ -42,7 +45,10 @@ fn compile(gl: &Gl, kind: u32, src: &str) -> Result<WebGlShader, String> {
 
 fn program(gl: &Gl, vs: &str, fs: &str) -> Result<Prog, String> {
     let p = gl.create_program().ok_or("could not create a program")?;
-    let (v, f) = (compile(gl, Gl::VERTEX_SHADER, vs)?, compile(gl, Gl::FRAGMENT_SHADER, fs)?);
+    let (v, f) = (
+        compile(gl, Gl::VERTEX_SHADER, vs)?,
+        compile(gl, Gl::FRAGMENT_SHADER, fs)?,
+    );
     gl.attach_shader(&p, &v);
     gl.attach_shader(&p, &f);
     gl.link_program(&p);
@@ -106,8 +112,22 @@ fn uv_sphere(slices: u32, stacks: u32) -> (Vec<f32>, Vec<u32>) {
 fn planar_shadow(dir: Vec3, h: f32) -> Mat4 {
     let (lx, ly, lz) = (dir.x, dir.y.max(1e-3), dir.z);
     Mat4::from_cols_array(&[
-        1.0, 0.0, 0.0, 0.0, -lx / ly, 0.0, -lz / ly, 0.0, 0.0, 0.0, 1.0, 0.0, lx / ly * h, h,
-        lz / ly * h, 1.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        -lx / ly,
+        0.0,
+        -lz / ly,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        lx / ly * h,
+        h,
+        lz / ly * h,
+        1.0,
     ])
 }
 
@@ -198,8 +218,14 @@ impl Renderer {
             p(LINE_VS, LINE_FS)?,
             p(POINT_VS, POINT_FS)?,
         ];
-        let vao_new = || gl.create_vertex_array().ok_or_else(|| err("out of WebGL objects"));
-        let buf_new = || gl.create_buffer().ok_or_else(|| err("out of WebGL objects"));
+        let vao_new = || {
+            gl.create_vertex_array()
+                .ok_or_else(|| err("out of WebGL objects"))
+        };
+        let buf_new = || {
+            gl.create_buffer()
+                .ok_or_else(|| err("out of WebGL objects"))
+        };
 
         let vao = vao_new()?;
         let (pos_buf, nrm_buf, idx_buf) = (buf_new()?, buf_new()?, buf_new()?);
@@ -217,7 +243,11 @@ impl Renderer {
         let quad = buf_new()?;
         gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&quad));
         let q = [-1.0f32, -1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0];
-        gl.buffer_data_with_array_buffer_view(Gl::ARRAY_BUFFER, &js_sys::Float32Array::from(&q[..]), Gl::STATIC_DRAW);
+        gl.buffer_data_with_array_buffer_view(
+            Gl::ARRAY_BUFFER,
+            &js_sys::Float32Array::from(&q[..]),
+            Gl::STATIC_DRAW,
+        );
         gl.enable_vertex_attrib_array(0);
         gl.vertex_attrib_pointer_with_i32(0, 2, Gl::FLOAT, false, 0, 0);
         gl.bind_vertex_array(None);
@@ -228,7 +258,11 @@ impl Renderer {
         gl.bind_vertex_array(Some(&ball_vao));
         let ball_buf = buf_new()?;
         gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&ball_buf));
-        gl.buffer_data_with_array_buffer_view(Gl::ARRAY_BUFFER, &js_sys::Float32Array::from(&bp[..]), Gl::STATIC_DRAW);
+        gl.buffer_data_with_array_buffer_view(
+            Gl::ARRAY_BUFFER,
+            &js_sys::Float32Array::from(&bp[..]),
+            Gl::STATIC_DRAW,
+        );
         for loc in [0, 1] {
             // A unit sphere's normals are its positions.
             gl.enable_vertex_attrib_array(loc);
@@ -236,7 +270,11 @@ impl Renderer {
         }
         let ball_idx = buf_new()?;
         gl.bind_buffer(Gl::ELEMENT_ARRAY_BUFFER, Some(&ball_idx));
-        gl.buffer_data_with_array_buffer_view(Gl::ELEMENT_ARRAY_BUFFER, &js_sys::Uint32Array::from(&bi[..]), Gl::STATIC_DRAW);
+        gl.buffer_data_with_array_buffer_view(
+            Gl::ELEMENT_ARRAY_BUFFER,
+            &js_sys::Uint32Array::from(&bi[..]),
+            Gl::STATIC_DRAW,
+        );
         gl.bind_vertex_array(None);
 
         let slot = || -> Result<[Slot; 4], JsValue> {
@@ -250,12 +288,24 @@ impl Renderer {
                 for (loc, &n) in sizes.iter().enumerate() {
                     let loc = loc as u32;
                     gl.enable_vertex_attrib_array(loc);
-                    gl.vertex_attrib_pointer_with_i32(loc, n, Gl::FLOAT, false, (stride * 4) as i32, offset * 4);
+                    gl.vertex_attrib_pointer_with_i32(
+                        loc,
+                        n,
+                        Gl::FLOAT,
+                        false,
+                        (stride * 4) as i32,
+                        offset * 4,
+                    );
                     gl.vertex_attrib_divisor(loc, 1);
                     offset += n;
                 }
                 gl.bind_vertex_array(None);
-                out.push(Slot { vao, buf, count: 0, capacity: 0 });
+                out.push(Slot {
+                    vao,
+                    buf,
+                    count: 0,
+                    capacity: 0,
+                });
             }
             out.try_into().map_err(|_| err("overlay slots"))
         };
@@ -304,7 +354,11 @@ impl Renderer {
         let gl = &self.gl;
         gl.bind_vertex_array(None);
         gl.bind_buffer(Gl::ELEMENT_ARRAY_BUFFER, Some(&self.idx_buf));
-        gl.buffer_data_with_array_buffer_view(Gl::ELEMENT_ARRAY_BUFFER, &u32_view(indices), Gl::STATIC_DRAW);
+        gl.buffer_data_with_array_buffer_view(
+            Gl::ELEMENT_ARRAY_BUFFER,
+            &u32_view(indices),
+            Gl::STATIC_DRAW,
+        );
         self.index_count = indices.len() as i32;
         self.vertex_floats = 0;
         self.set_vertices(positions, normals);
@@ -317,9 +371,17 @@ impl Renderer {
         for (buf, data) in [(&self.pos_buf, positions), (&self.nrm_buf, normals)] {
             gl.bind_buffer(Gl::ARRAY_BUFFER, Some(buf));
             if same {
-                gl.buffer_sub_data_with_i32_and_array_buffer_view(Gl::ARRAY_BUFFER, 0, &f32_view(data));
+                gl.buffer_sub_data_with_i32_and_array_buffer_view(
+                    Gl::ARRAY_BUFFER,
+                    0,
+                    &f32_view(data),
+                );
             } else {
-                gl.buffer_data_with_array_buffer_view(Gl::ARRAY_BUFFER, &f32_view(data), Gl::DYNAMIC_DRAW);
+                gl.buffer_data_with_array_buffer_view(
+                    Gl::ARRAY_BUFFER,
+                    &f32_view(data),
+                    Gl::DYNAMIC_DRAW,
+                );
             }
         }
         self.vertex_floats = positions.len();
@@ -338,9 +400,17 @@ impl Renderer {
                 }
                 gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&slot.buf));
                 if d.len() <= slot.capacity {
-                    gl.buffer_sub_data_with_i32_and_array_buffer_view(Gl::ARRAY_BUFFER, 0, &f32_view(d));
+                    gl.buffer_sub_data_with_i32_and_array_buffer_view(
+                        Gl::ARRAY_BUFFER,
+                        0,
+                        &f32_view(d),
+                    );
                 } else {
-                    gl.buffer_data_with_array_buffer_view(Gl::ARRAY_BUFFER, &f32_view(d), Gl::DYNAMIC_DRAW);
+                    gl.buffer_data_with_array_buffer_view(
+                        Gl::ARRAY_BUFFER,
+                        &f32_view(d),
+                        Gl::DYNAMIC_DRAW,
+                    );
                     slot.capacity = d.len();
                 }
             }
@@ -348,7 +418,8 @@ impl Renderer {
     }
 
     fn mat(&self, p: &Prog, name: &str, m: &Mat4) {
-        self.gl.uniform_matrix4fv_with_f32_array(p.u(name), false, &m.to_cols_array());
+        self.gl
+            .uniform_matrix4fv_with_f32_array(p.u(name), false, &m.to_cols_array());
     }
 
     fn vec3(&self, p: &Prog, name: &str, v: Vec3) {
@@ -369,7 +440,11 @@ impl Renderer {
                 0 => {
                     self.mat(p, "uModelView", &(v.view * f.model));
                     self.mat(p, "uProj", &v.proj);
-                    self.vec3(p, "uLight", v.view.transform_vector3(key_dir).normalize_or_zero());
+                    self.vec3(
+                        p,
+                        "uLight",
+                        v.view.transform_vector3(key_dir).normalize_or_zero(),
+                    );
                 }
                 _ => {
                     self.mat(p, "uViewProj", &v.view_proj);
@@ -386,7 +461,12 @@ impl Renderer {
 
     fn ball_model(f: &Frame<'_>) -> Option<(Mat4, f32)> {
         f.ball.map(|b| {
-            let m = f.model * Mat4::from_scale_rotation_translation(Vec3::splat(b.radius), glam::Quat::IDENTITY, b.center);
+            let m = f.model
+                * Mat4::from_scale_rotation_translation(
+                    Vec3::splat(b.radius),
+                    glam::Quat::IDENTITY,
+                    b.center,
+                );
             (m, b.radius)
         })
     }
@@ -411,7 +491,12 @@ impl Renderer {
         let fwd = (v.eye - center) * Vec3::new(1.0, 0.0, 1.0);
         let yaw = fwd.x.atan2(fwd.z);
         let rot = |x: f32, y: f32, z: f32| {
-            Vec3::new(x * yaw.cos() + z * yaw.sin(), y, -x * yaw.sin() + z * yaw.cos()).normalize()
+            Vec3::new(
+                x * yaw.cos() + z * yaw.sin(),
+                y,
+                -x * yaw.sin() + z * yaw.cos(),
+            )
+            .normalize()
         };
         let key_dir = rot(0.55, 0.85, 0.6);
         let fill_dir = rot(-0.8, 0.25, 0.45);
@@ -460,7 +545,12 @@ impl Renderer {
                 if let Some((m, _)) = ball {
                     self.mat(s, "uModel", &(flat * m));
                     gl.bind_vertex_array(Some(&self.ball_vao));
-                    gl.draw_elements_with_i32(Gl::TRIANGLES, self.ball_index_count, Gl::UNSIGNED_INT, 0);
+                    gl.draw_elements_with_i32(
+                        Gl::TRIANGLES,
+                        self.ball_index_count,
+                        Gl::UNSIGNED_INT,
+                        0,
+                    );
                 }
                 gl.disable(Gl::STENCIL_TEST);
             }

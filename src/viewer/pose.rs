@@ -4,9 +4,9 @@
 use glam::{Mat4, Vec2, Vec3};
 
 use super::camera::View;
+use crate::geom::frame::Frame;
 use crate::hand::dof::{Axis, Joint, Pose, DOFS, DOF_COUNT};
 use crate::hand::skeleton::{Rig, BONE_COUNT, JOINT_COUNT};
-use crate::geom::frame::Frame;
 use crate::hand::{Digit, Hand, JointId};
 
 /// A draggable joint: the DOFs it bends and where it sits.
@@ -94,7 +94,14 @@ impl Kinematics {
         Some((self.joint_px(rig, &q, j, model, view)? - p) / h)
     }
 
-    fn joint_px(&mut self, rig: &Rig, pose: &Pose, j: JointId, model: Mat4, view: &View) -> Option<Vec2> {
+    fn joint_px(
+        &mut self,
+        rig: &Rig,
+        pose: &Pose,
+        j: JointId,
+        model: Mat4,
+        view: &View,
+    ) -> Option<Vec2> {
         rig.pose(pose, &mut self.frames, &mut self.joints);
         view.project(model.transform_point3(self.joints[j.index()]))
             .map(|(p, _)| p)
@@ -141,7 +148,8 @@ pub fn begin_drag(
     let reach = bone.length().max(a.length()).max(8.0);
     let shown = (a.length() / reach).clamp(0.0, 1.0);
     let toward_joint = -bone.normalize_or(Vec2::Y);
-    let dir = (a.normalize_or_zero() * shown + toward_joint * (1.0 - shown * shown).sqrt()).normalize_or(Vec2::Y);
+    let dir = (a.normalize_or_zero() * shown + toward_joint * (1.0 - shown * shown).sqrt())
+        .normalize_or(Vec2::Y);
     let spread = handle.abd.and_then(|abd| {
         let b = k.derivative(rig, limits, pose, abd, handle.child, model, view)?;
         let across = Vec2::new(-dir.y, dir.x);
@@ -171,7 +179,11 @@ pub fn drag_pose(
     let before = *pose;
     let set = |pose: &mut Pose, i: usize, v: f32| pose[i] = v.clamp(limits[i].0, limits[i].1);
     let (dir, rate) = frame.bend;
-    set(pose, handle.flex, frame.start[handle.flex] + offset.dot(dir) / rate);
+    set(
+        pose,
+        handle.flex,
+        frame.start[handle.flex] + offset.dot(dir) / rate,
+    );
     if let (Some(abd), Some((dir, rate))) = (handle.abd, frame.spread) {
         // A dead zone: a drag a little off the finger's line does not spread it.
         let x = offset.dot(dir);
@@ -373,20 +385,41 @@ mod tests {
         let h = handles();
         assert_eq!(h.len(), 17);
         let names: Vec<_> = h.iter().map(|h| h.name).collect();
-        for n in ["thumb.cmc", "thumb.ip", "index.mcp", "little.dip", "ring.cmc"] {
+        for n in [
+            "thumb.cmc",
+            "thumb.ip",
+            "index.mcp",
+            "little.dip",
+            "ring.cmc",
+        ] {
             assert!(names.contains(&n), "{n} in {names:?}");
         }
         let idx = h.iter().find(|h| h.name == "index.mcp").unwrap();
-        assert_eq!((idx.joint, idx.child), (JointId::IndexMcp, JointId::IndexPip));
+        assert_eq!(
+            (idx.joint, idx.child),
+            (JointId::IndexMcp, JointId::IndexPip)
+        );
         assert!(idx.abd.is_some());
-        assert!(h.iter().find(|h| h.name == "index.pip").unwrap().abd.is_none());
-        assert_eq!(h.iter().find(|h| h.name == "thumb.ip").unwrap().child, JointId::ThumbTip);
+        assert!(h
+            .iter()
+            .find(|h| h.name == "index.pip")
+            .unwrap()
+            .abd
+            .is_none());
+        assert_eq!(
+            h.iter().find(|h| h.name == "thumb.ip").unwrap().child,
+            JointId::ThumbTip
+        );
     }
 
     fn framed_view(hand: &Hand, yaw: f32) -> (Mat4, View) {
         let model = upright_frame(hand.joint_positions(), hand.side()).unwrap();
         let mut cam = Camera::default();
-        let pts: Vec<Vec3> = hand.deformed().iter().map(|p| model.transform_point3(*p)).collect();
+        let pts: Vec<Vec3> = hand
+            .deformed()
+            .iter()
+            .map(|p| model.transform_point3(*p))
+            .collect();
         let (lo, hi) = crate::viewer::camera::bounds(pts.into_iter()).unwrap();
         cam.frame(lo, hi);
         cam.yaw = yaw;
@@ -399,7 +432,10 @@ mod tests {
         hand.update();
         // The viewer's home view: the palm, a little from the side.
         let (model, view) = framed_view(&hand, 22f32.to_radians());
-        let h = handles().into_iter().find(|h| h.name == "index.mcp").unwrap();
+        let h = handles()
+            .into_iter()
+            .find(|h| h.name == "index.mcp")
+            .unwrap();
         let abd = h.abd.unwrap();
         let limits = all_limits(&hand);
         let mut k = Kinematics::default();
@@ -407,8 +443,18 @@ mod tests {
         let f = begin_drag(hand.rig(), &limits, &rest, &h, model, &view, &mut k).unwrap();
         let mut pose = rest;
         assert!(drag_pose(&f, &h, &limits, Vec2::new(0.0, 30.0), &mut pose));
-        assert!(pose[h.flex] > rest[h.flex] + 0.2, "flex {} → {}", rest[h.flex], pose[h.flex]);
-        assert!((pose[abd] - rest[abd]).abs() < 0.1, "abd {} → {}", rest[abd], pose[abd]);
+        assert!(
+            pose[h.flex] > rest[h.flex] + 0.2,
+            "flex {} → {}",
+            rest[h.flex],
+            pose[h.flex]
+        );
+        assert!(
+            (pose[abd] - rest[abd]).abs() < 0.1,
+            "abd {} → {}",
+            rest[abd],
+            pose[abd]
+        );
         // Only that joint's DOFs move.
         for (i, (a, b)) in pose.iter().zip(&rest).enumerate() {
             if i != h.flex && i != abd {
@@ -427,10 +473,22 @@ mod tests {
         let (dir, _) = f.spread.unwrap();
         let mut wide = rest;
         drag_pose(&f, &h, &limits, dir * 30.0, &mut wide);
-        assert!(wide[abd] > rest[abd] + 0.05, "abd {} → {}", rest[abd], wide[abd]);
-        let before = k.joint_px(hand.rig(), &rest, h.child, model, &view).unwrap();
-        let after = k.joint_px(hand.rig(), &wide, h.child, model, &view).unwrap();
-        assert!((after - before).dot(dir) > 5.0, "{before} → {after} along {dir}");
+        assert!(
+            wide[abd] > rest[abd] + 0.05,
+            "abd {} → {}",
+            rest[abd],
+            wide[abd]
+        );
+        let before = k
+            .joint_px(hand.rig(), &rest, h.child, model, &view)
+            .unwrap();
+        let after = k
+            .joint_px(hand.rig(), &wide, h.child, model, &view)
+            .unwrap();
+        assert!(
+            (after - before).dot(dir) > 5.0,
+            "{before} → {after} along {dir}"
+        );
         // NaN changes nothing.
         let mut same = rest;
         assert!(!drag_pose(&f, &h, &limits, Vec2::NAN, &mut same));
@@ -443,19 +501,31 @@ mod tests {
         hand.update();
         // From the thumb side (+X of the display frame is the index side of a right hand).
         let (model, view) = framed_view(&hand, 90f32.to_radians());
-        let h = handles().into_iter().find(|h| h.name == "index.pip").unwrap();
+        let h = handles()
+            .into_iter()
+            .find(|h| h.name == "index.pip")
+            .unwrap();
         let limits = all_limits(&hand);
         let mut k = Kinematics::default();
         let rest = *hand.angles();
         let f = begin_drag(hand.rig(), &limits, &rest, &h, model, &view, &mut k).unwrap();
-        let a = k.derivative(hand.rig(), &limits, &rest, h.flex, h.child, model, &view).unwrap();
+        let a = k
+            .derivative(hand.rig(), &limits, &rest, h.flex, h.child, model, &view)
+            .unwrap();
         let mut pose = rest;
         drag_pose(&f, &h, &limits, a.normalize() * 10.0, &mut pose);
         assert!(pose[h.flex] > rest[h.flex] + 0.05);
         // The child joint lands near the pointer.
-        let start = k.joint_px(hand.rig(), &rest, h.child, model, &view).unwrap();
-        let now = k.joint_px(hand.rig(), &pose, h.child, model, &view).unwrap();
-        assert!((now - (start + a.normalize() * 10.0)).length() < 4.0, "{start} → {now}");
+        let start = k
+            .joint_px(hand.rig(), &rest, h.child, model, &view)
+            .unwrap();
+        let now = k
+            .joint_px(hand.rig(), &pose, h.child, model, &view)
+            .unwrap();
+        assert!(
+            (now - (start + a.normalize() * 10.0)).length() < 4.0,
+            "{start} → {now}"
+        );
     }
 
     #[test]
@@ -512,7 +582,10 @@ mod tests {
         let hand = hand();
         let first = &hand.palm_lines()[0];
         let p = first.points[first.points.len() / 2];
-        assert_eq!(line_near(&hand, p + Vec2::new(0.005, 0.0), 0.03), Some(first.id));
+        assert_eq!(
+            line_near(&hand, p + Vec2::new(0.005, 0.0), 0.03),
+            Some(first.id)
+        );
         assert_eq!(line_near(&hand, Vec2::new(-1.0, -1.0), 0.03), None);
     }
 }

@@ -65,7 +65,10 @@ impl Shown {
     /// Whether an overlay is on; `None` for an unknown name.
     #[must_use]
     pub fn get(&self, name: &str) -> Option<bool> {
-        OVERLAY_NAMES.iter().position(|n| *n == name).map(|i| self.0[i])
+        OVERLAY_NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| self.0[i])
     }
 
     /// Switches an overlay; `false` for an unknown name.
@@ -111,12 +114,14 @@ impl Layer {
     }
 
     fn disc(&mut self, p: Vec3, n: Vec3, r: f32, col: Rgba) {
-        self.discs.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, r]);
+        self.discs
+            .extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, r]);
         self.discs.extend_from_slice(&col);
     }
 
     fn line(&mut self, a: Vec3, b: Vec3, col: Rgba, width: f32) {
-        self.lines.extend_from_slice(&[a.x, a.y, a.z, b.x, b.y, b.z]);
+        self.lines
+            .extend_from_slice(&[a.x, a.y, a.z, b.x, b.y, b.z]);
         self.lines.extend_from_slice(&col);
         self.lines.push(width);
     }
@@ -187,7 +192,13 @@ fn outward(hand: &Hand, n: Vec3) -> Vec3 {
 }
 
 /// Refills `out` from the hand as last updated.
-pub fn build(hand: &Hand, shown: &Shown, handles: &[Handle], ptr: &Pointer<'_>, out: &mut Overlays) {
+pub fn build(
+    hand: &Hand,
+    shown: &Shown,
+    handles: &[Handle],
+    ptr: &Pointer<'_>,
+    out: &mut Overlays,
+) {
     out.under.clear();
     out.top.clear();
     let j = hand.joint_positions();
@@ -226,8 +237,12 @@ pub fn build(hand: &Hand, shown: &Shown, handles: &[Handle], ptr: &Pointer<'_>, 
         let palm = hand.palm();
         const S: usize = 13;
         let at = |i: usize, k: usize| {
-            palm.point_normal(&palm.surface().basis_at(i as f32 / (S - 1) as f32, k as f32 / (S - 1) as f32))
-                .0
+            palm.point_normal(
+                &palm
+                    .surface()
+                    .basis_at(i as f32 / (S - 1) as f32, k as f32 / (S - 1) as f32),
+            )
+            .0
         };
         for i in 0..S {
             for k in 0..S - 1 {
@@ -237,13 +252,18 @@ pub fn build(hand: &Hand, shown: &Shown, handles: &[Handle], ptr: &Pointer<'_>, 
         }
         for (i, p) in palm.grid().iter().enumerate() {
             let moving = palm.is_moving(i);
-            out.under.point(*p, if moving { PALM_MOVING } else { PALM_POINT }, if moving { 10.0 } else { 6.0 });
+            out.under.point(
+                *p,
+                if moving { PALM_MOVING } else { PALM_POINT },
+                if moving { 10.0 } else { 6.0 },
+            );
         }
     }
     let c = hand.collisions();
     if shown.on("spheres") {
         for (sp, p) in c.spheres().iter().zip(c.centres()) {
-            out.under.sphere(*p, sp.radius, if sp.joint { JOINT_SPHERE } else { SPHERE });
+            out.under
+                .sphere(*p, sp.radius, if sp.joint { JOINT_SPHERE } else { SPHERE });
         }
     }
     if shown.on("planes") {
@@ -255,7 +275,12 @@ pub fn build(hand: &Hand, shown: &Shown, handles: &[Handle], ptr: &Pointer<'_>, 
     }
     if shown.on("contacts") {
         for k in hand.contacts() {
-            out.top.line(k.position, k.position + k.normal * 0.01, CONTACT_NORMAL, 2.5);
+            out.top.line(
+                k.position,
+                k.position + k.normal * 0.01,
+                CONTACT_NORMAL,
+                2.5,
+            );
             out.top.point(k.position, CONTACT, 9.0);
         }
     }
@@ -289,7 +314,9 @@ pub fn build(hand: &Hand, shown: &Shown, handles: &[Handle], ptr: &Pointer<'_>, 
             out.top.point(joint(h.joint), col, size);
         }
     }
-    out.xray = ["skeleton", "sweeps", "palm", "spheres"].iter().any(|n| shown.on(n));
+    out.xray = ["skeleton", "sweeps", "palm", "spheres"]
+        .iter()
+        .any(|n| shown.on(n));
 }
 
 #[cfg(test)]
@@ -315,7 +342,16 @@ mod tests {
         }
         assert!(!shown.set("nonsense", true));
         assert_eq!(shown.get("nonsense"), None);
-        build(&hand, &shown, &hs, &Pointer { hover: Some(2), ..Pointer::default() }, &mut out);
+        build(
+            &hand,
+            &shown,
+            &hs,
+            &Pointer {
+                hover: Some(2),
+                ..Pointer::default()
+            },
+            &mut out,
+        );
         let [spheres, _, lines, points] = out.under.counts();
         assert_eq!(spheres, hand.collisions().spheres().len());
         assert!(lines > 300 && points > 54 + 25, "{lines} {points}");
@@ -325,11 +361,22 @@ mod tests {
         assert!(!hand.contacts().is_empty());
         assert!(out.xray);
         // Every number is finite: the renderer uploads them as they are.
-        for v in out.under.lines.iter().chain(&out.top.points).chain(&out.under.spheres) {
+        for v in out
+            .under
+            .lines
+            .iter()
+            .chain(&out.top.points)
+            .chain(&out.under.spheres)
+        {
             assert!(v.is_finite());
         }
         // The moving interpolation points are red and larger.
-        let red = out.under.points.chunks(POINT_STRIDE).filter(|p| p[3] > 0.9 && p[4] < 0.2).count();
+        let red = out
+            .under
+            .points
+            .chunks(POINT_STRIDE)
+            .filter(|p| p[3] > 0.9 && p[4] < 0.2)
+            .count();
         assert_eq!(red, 10);
     }
 

@@ -73,7 +73,8 @@ const SLIDER_PAUSE_MS: f64 = 1000.0;
 /// in the canvas' style, or the canvas would grow with every frame on a
 /// high-density screen.
 fn lock_attribute_size(canvas: &HtmlCanvasElement) {
-    let Some(style) = web_sys::window().and_then(|w| w.get_computed_style(canvas).ok().flatten()) else {
+    let Some(style) = web_sys::window().and_then(|w| w.get_computed_style(canvas).ok().flatten())
+    else {
         return;
     };
     let px = |name: &str| {
@@ -82,9 +83,15 @@ fn lock_attribute_size(canvas: &HtmlCanvasElement) {
             .ok()
             .and_then(|v| v.trim_end_matches("px").parse::<f32>().ok())
     };
-    let (Some(w), Some(h)) = (px("width"), px("height")) else { return };
+    let (Some(w), Some(h)) = (px("width"), px("height")) else {
+        return;
+    };
     let inline = canvas.style();
-    let unset = |name: &str| inline.get_property_value(name).map_or(true, |v| v.is_empty());
+    let unset = |name: &str| {
+        inline
+            .get_property_value(name)
+            .map_or(true, |v| v.is_empty())
+    };
     if (w - canvas.width() as f32).abs() < 0.5 && unset("width") {
         let _ = inline.set_property("width", &format!("{w}px"));
     }
@@ -105,11 +112,29 @@ enum Mode {
 #[derive(Debug, Clone, PartialEq)]
 enum Gesture {
     None,
-    Orbit { id: i32, last: Vec2 },
-    Pan { id: i32, last: Vec2 },
-    Joint { id: i32, handle: usize, start: Vec2, frame: pose::DragFrame },
-    Stroke { id: i32, start: Vec2, moved: bool },
-    Pinch { dist: f32, mid: Vec2 },
+    Orbit {
+        id: i32,
+        last: Vec2,
+    },
+    Pan {
+        id: i32,
+        last: Vec2,
+    },
+    Joint {
+        id: i32,
+        handle: usize,
+        start: Vec2,
+        frame: pose::DragFrame,
+    },
+    Stroke {
+        id: i32,
+        start: Vec2,
+        moved: bool,
+    },
+    Pinch {
+        dist: f32,
+        mid: Vec2,
+    },
 }
 
 struct BallState {
@@ -175,6 +200,11 @@ struct State {
     size: Vec2,
     /// Left and top padding of the canvas, CSS px.
     pad: Vec2,
+    /// The canvas' padding (left, top, right, bottom), read from its
+    /// computed style only when it may have changed (`restyle`), not every
+    /// frame.
+    padding: [f32; 4],
+    restyle: bool,
     pixel_ratio: f32,
     /// The hand's revision when the history last saw it.
     recorded: u64,
@@ -211,8 +241,10 @@ impl State {
     }
 
     /// The canvas' padding (left, top, right, bottom), CSS px.
-    fn padding(&self) -> [f32; 4] {
-        let Some(style) = web_sys::window().and_then(|w| w.get_computed_style(&self.canvas).ok().flatten()) else {
+    fn read_padding(&self) -> [f32; 4] {
+        let Some(style) =
+            web_sys::window().and_then(|w| w.get_computed_style(&self.canvas).ok().flatten())
+        else {
             return [0.0; 4];
         };
         let px = |side: &str| {
@@ -228,11 +260,17 @@ impl State {
     /// The drawing buffer follows the canvas' content box (CSS size less
     /// padding) times the device pixel ratio.
     fn measure(&mut self) {
-        let pad = self.padding();
+        if self.restyle {
+            self.padding = self.read_padding();
+            self.restyle = false;
+        }
+        let pad = self.padding;
         self.pad = Vec2::new(pad[0], pad[1]);
         let w = (self.canvas.client_width() as f32 - pad[0] - pad[2]).max(1.0);
         let h = (self.canvas.client_height() as f32 - pad[1] - pad[3]).max(1.0);
-        let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio()).clamp(0.5, 3.0) as f32;
+        let dpr = web_sys::window()
+            .map_or(1.0, |w| w.device_pixel_ratio())
+            .clamp(0.5, 3.0) as f32;
         let (bw, bh) = ((w * dpr).round() as u32, (h * dpr).round() as u32);
         if self.canvas.width() != bw || self.canvas.height() != bh {
             self.canvas.set_width(bw);
@@ -270,7 +308,8 @@ impl State {
             self.seen = Some(self.shared.revision());
             let hand = self.shared.get();
             if self.mesh_dirty {
-                self.renderer.set_mesh(hand.indices(), hand.positions(), hand.normals());
+                self.renderer
+                    .set_mesh(hand.indices(), hand.positions(), hand.normals());
             } else {
                 self.renderer.set_vertices(hand.positions(), hand.normals());
             }
@@ -320,7 +359,12 @@ impl State {
                 ball: self.ball.as_ref().map(|b| b.ball),
                 pixel_ratio: self.pixel_ratio,
             };
-            self.renderer.draw(&f, self.overlays.xray, self.canvas.width() as i32, self.canvas.height() as i32);
+            self.renderer.draw(
+                &f,
+                self.overlays.xray,
+                self.canvas.width() as i32,
+                self.canvas.height() as i32,
+            );
             self.frames += 1;
             self.draw_dirty = false;
         }
@@ -330,15 +374,23 @@ impl State {
     /// A pointer's position in the content box, CSS px.
     fn local(&self, ev: &MouseEvent) -> Vec2 {
         let r = self.canvas.get_bounding_client_rect();
-        let border = Vec2::new(self.canvas.client_left() as f32, self.canvas.client_top() as f32);
-        Vec2::new(ev.client_x() as f32 - r.left() as f32, ev.client_y() as f32 - r.top() as f32) - border - self.pad
+        let border = Vec2::new(
+            self.canvas.client_left() as f32,
+            self.canvas.client_top() as f32,
+        );
+        Vec2::new(
+            ev.client_x() as f32 - r.left() as f32,
+            ev.client_y() as f32 - r.top() as f32,
+        ) - border
+            - self.pad
     }
 
     fn handle_px(&self, i: usize, view: &View) -> Option<Vec2> {
         let hand = self.hand();
         let j = self.handles[i].joint.index();
         let p = Vec3::from_slice(&hand.joint_positions()[3 * j..3 * j + 3]);
-        view.project(self.model.transform_point3(p)).map(|(px, _)| px)
+        view.project(self.model.transform_point3(p))
+            .map(|(px, _)| px)
     }
 
     /// The handle under a point, nearest to the eye among those in reach.
@@ -430,16 +482,33 @@ impl State {
         if button != 0 {
             return;
         }
-        let reach = if ev.pointer_type() == "touch" { HANDLE_REACH_TOUCH } else { HANDLE_REACH };
+        let reach = if ev.pointer_type() == "touch" {
+            HANDLE_REACH_TOUCH
+        } else {
+            HANDLE_REACH
+        };
         if let Some(h) = self.pick_handle(at, reach) {
             self.tween = None;
             let view = self.view();
             let frame = {
                 let hand = self.shared.get();
-                pose::begin_drag(hand.rig(), &self.limits, hand.angles(), &self.handles[h], self.model, &view, &mut self.kin)
+                pose::begin_drag(
+                    hand.rig(),
+                    &self.limits,
+                    hand.angles(),
+                    &self.handles[h],
+                    self.model,
+                    &view,
+                    &mut self.kin,
+                )
             };
             if let Some(frame) = frame {
-                self.gesture = Gesture::Joint { id, handle: h, start: at, frame };
+                self.gesture = Gesture::Joint {
+                    id,
+                    handle: h,
+                    start: at,
+                    frame,
+                };
                 self.overlays_dirty = true;
                 return;
             }
@@ -448,7 +517,11 @@ impl State {
             if let Some(uv) = self.pick_palm(at) {
                 self.stroke.clear();
                 self.stroke.push(uv);
-                self.gesture = Gesture::Stroke { id, start: at, moved: false };
+                self.gesture = Gesture::Stroke {
+                    id,
+                    start: at,
+                    moved: false,
+                };
                 return;
             }
         }
@@ -481,22 +554,41 @@ impl State {
                 self.gesture = Gesture::Pan { id, last: at };
                 self.draw_dirty = true;
             }
-            Gesture::Joint { id: gid, handle, start, frame } if gid == id => {
+            Gesture::Joint {
+                id: gid,
+                handle,
+                start,
+                frame,
+            } if gid == id => {
                 let mut pose = *self.shared.get().angles();
-                if pose::drag_pose(&frame, &self.handles[handle], &self.limits, at - start, &mut pose) {
+                if pose::drag_pose(
+                    &frame,
+                    &self.handles[handle],
+                    &self.limits,
+                    at - start,
+                    &mut pose,
+                ) {
                     // Drag poses are finite and within the limits.
                     let _ = self.shared.get_mut().set_angles(&pose);
                 }
             }
             Gesture::Stroke { id: gid, start, .. } if gid == id => {
                 if let Some(uv) = self.pick_palm(at) {
-                    if self.stroke.last().is_none_or(|l| (*l - uv).length() > 0.004) {
+                    if self
+                        .stroke
+                        .last()
+                        .is_none_or(|l| (*l - uv).length() > 0.004)
+                    {
                         self.stroke.push(uv);
                         self.overlays_dirty = true;
                     }
                 }
                 if (at - start).length() > 4.0 {
-                    self.gesture = Gesture::Stroke { id, start, moved: true };
+                    self.gesture = Gesture::Stroke {
+                        id,
+                        start,
+                        moved: true,
+                    };
                 }
             }
             Gesture::Pinch { dist, mid } => {
@@ -614,12 +706,16 @@ fn overlay_names_of(options: &JsValue) -> Result<Option<Vec<String>>, JsValue> {
         return Ok(None);
     }
     if !options.is_object() {
-        return Err(js_error("Viewer options must be an object, e.g. { overlays: ['handles'] }"));
+        return Err(js_error(
+            "Viewer options must be an object, e.g. { overlays: ['handles'] }",
+        ));
     }
     for key in js_sys::Object::keys(options.unchecked_ref::<js_sys::Object>()).iter() {
         let k = key.as_string().unwrap_or_default();
         if k != "overlays" {
-            return Err(js_error(&format!("unknown option {k:?} for Viewer; the options are: overlays")));
+            return Err(js_error(&format!(
+                "unknown option {k:?} for Viewer; the options are: overlays"
+            )));
         }
     }
     let v = js_sys::Reflect::get(options, &"overlays".into())?;
@@ -631,7 +727,10 @@ fn overlay_names_of(options: &JsValue) -> Result<Option<Vec<String>>, JsValue> {
     }
     let mut out = Vec::new();
     for n in js_sys::Array::from(&v).iter() {
-        out.push(n.as_string().ok_or_else(|| js_error("overlay names must be strings"))?);
+        out.push(
+            n.as_string()
+                .ok_or_else(|| js_error("overlay names must be strings"))?,
+        );
     }
     Ok(Some(out))
 }
@@ -639,12 +738,18 @@ fn overlay_names_of(options: &JsValue) -> Result<Option<Vec<String>>, JsValue> {
 /// A boolean argument, or an error naming what was given instead.
 fn bool_arg(v: &JsValue, what: &str) -> Result<bool, JsValue> {
     v.as_bool().ok_or_else(|| {
-        js_error(&format!("{what} must be true or false, not {}", v.js_typeof().as_string().unwrap_or_default()))
+        js_error(&format!(
+            "{what} must be true or false, not {}",
+            v.js_typeof().as_string().unwrap_or_default()
+        ))
     })
 }
 
 fn unknown_overlay(name: &str) -> JsValue {
-    js_error(&format!("unknown overlay {name:?}; overlays are {}", OVERLAY_NAMES.join(", ")))
+    js_error(&format!(
+        "unknown overlay {name:?}; overlays are {}",
+        OVERLAY_NAMES.join(", ")
+    ))
 }
 
 #[wasm_bindgen]
@@ -658,7 +763,11 @@ impl Viewer {
         options: Option<ViewerOptions>,
     ) -> Result<Viewer, JsValue> {
         let canvas: HtmlCanvasElement = canvas.dyn_into().map_err(|v: JsValue| {
-            let what = if v.is_null() { "null".to_string() } else if v.is_undefined() { "undefined".to_string() } else {
+            let what = if v.is_null() {
+                "null".to_string()
+            } else if v.is_undefined() {
+                "undefined".to_string()
+            } else {
                 js_sys::Reflect::get(&v, &"constructor".into())
                     .ok()
                     .and_then(|c| js_sys::Reflect::get(&c, &"name".into()).ok())
@@ -668,7 +777,9 @@ impl Viewer {
             js_error(&format!("new Viewer needs a <canvas> element, not {what}"))
         })?;
         if canvas.get_attribute(CANVAS_MARK).is_some() {
-            return Err(js_error("this canvas already has a Viewer: free() that one first"));
+            return Err(js_error(
+                "this canvas already has a Viewer: free() that one first",
+            ));
         }
         let options: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         let mut shown = Shown::default();
@@ -718,6 +829,8 @@ impl Viewer {
             notify: false,
             size: Vec2::ONE,
             pad: Vec2::ZERO,
+            padding: [0.0; 4],
+            restyle: true,
             pixel_ratio: 1.0,
             recorded: 0,
             last_slider: f64::NEG_INFINITY,
@@ -734,7 +847,9 @@ impl Viewer {
         {
             let (st, sc) = (Rc::downgrade(&state), Rc::downgrade(&sched));
             *sched.callback.borrow_mut() = Some(Closure::new(move |now: f64| {
-                let (Some(st), Some(sc)) = (st.upgrade(), sc.upgrade()) else { return };
+                let (Some(st), Some(sc)) = (st.upgrade(), sc.upgrade()) else {
+                    return;
+                };
                 sc.pending.set(false);
                 let (again, changed) = st.borrow_mut().frame(now);
                 if again {
@@ -746,7 +861,10 @@ impl Viewer {
                     if let Some(cb) = cb {
                         if let Err(e) = cb.call1(&JsValue::NULL, &JsValue::from_str("hand")) {
                             // Not lost: shown where the page's errors go.
-                            web_sys::console::error_2(&"sweephand Viewer: the onChange callback threw".into(), &e);
+                            web_sys::console::error_2(
+                                &"sweephand Viewer: the onChange callback threw".into(),
+                                &e,
+                            );
                         }
                     }
                 }
@@ -785,11 +903,16 @@ impl Viewer {
     ) -> Result<(), JsValue> {
         let (st, sc) = (Rc::downgrade(&self.state), Rc::downgrade(&self.sched));
         let cb = Closure::<dyn FnMut(Event)>::new(move |ev: Event| {
-            let (Some(st), Some(sc)) = (st.upgrade(), sc.upgrade()) else { return };
+            let (Some(st), Some(sc)) = (st.upgrade(), sc.upgrade()) else {
+                return;
+            };
             // Never re-entered: events come from the browser, not from us.
-            let Ok(mut s) = st.try_borrow_mut() else { return };
+            let Ok(mut s) = st.try_borrow_mut() else {
+                return;
+            };
             f(&mut s, &ev);
-            let dirty = s.draw_dirty || s.overlays_dirty || s.notify || s.seen != Some(s.shared.revision());
+            let dirty =
+                s.draw_dirty || s.overlays_dirty || s.notify || s.seen != Some(s.shared.revision());
             let _ = s.canvas.style().set_property("cursor", s.cursor());
             drop(s);
             if dirty {
@@ -809,17 +932,26 @@ impl Viewer {
 
     fn listen(&mut self, canvas: &HtmlCanvasElement) -> Result<(), JsValue> {
         let t: &EventTarget = canvas.as_ref();
-        self.on(t, "pointerdown", true, |s, e| s.pointer_down(e.unchecked_ref()))?;
-        self.on(t, "pointermove", true, |s, e| s.pointer_move(e.unchecked_ref()))?;
-        self.on(t, "pointerup", true, |s, e| s.pointer_up(e.unchecked_ref(), false))?;
-        self.on(t, "pointercancel", true, |s, e| s.pointer_up(e.unchecked_ref(), true))?;
+        self.on(t, "pointerdown", true, |s, e| {
+            s.pointer_down(e.unchecked_ref())
+        })?;
+        self.on(t, "pointermove", true, |s, e| {
+            s.pointer_move(e.unchecked_ref())
+        })?;
+        self.on(t, "pointerup", true, |s, e| {
+            s.pointer_up(e.unchecked_ref(), false)
+        })?;
+        self.on(t, "pointercancel", true, |s, e| {
+            s.pointer_up(e.unchecked_ref(), true)
+        })?;
         self.on(t, "pointerleave", true, |s, _| s.set_hover(None))?;
         self.on(t, "wheel", false, |s, e| {
             e.prevent_default();
             let w: &WheelEvent = e.unchecked_ref();
             // Lines or pages count as 40 px.
             let k = if w.delta_mode() == 0 { 1.0 } else { 40.0 };
-            s.camera.zoom_by((w.delta_y() as f32 * k * 0.0012).clamp(-1.0, 1.0).exp());
+            s.camera
+                .zoom_by((w.delta_y() as f32 * k * 0.0012).clamp(-1.0, 1.0).exp());
             s.draw_dirty = true;
         })?;
         self.on(t, "dblclick", true, |s, _| {
@@ -837,13 +969,17 @@ impl Viewer {
         })?;
         if let Some(w) = web_sys::window() {
             // Zooming the page changes devicePixelRatio and fires resize.
-            self.on(w.as_ref(), "resize", true, |s, _| s.draw_dirty = true)?;
+            self.on(w.as_ref(), "resize", true, |s, _| {
+                s.restyle = true;
+                s.draw_dirty = true;
+            })?;
         }
         let sc = Rc::downgrade(&self.sched);
         let st = Rc::downgrade(&self.state);
         let cb = Closure::<dyn FnMut(JsValue)>::new(move |_: JsValue| {
             if let (Some(sc), Some(st)) = (sc.upgrade(), st.upgrade()) {
                 if let Ok(mut s) = st.try_borrow_mut() {
+                    s.restyle = true;
                     s.draw_dirty = true;
                 }
                 sc.request();
@@ -920,9 +1056,16 @@ impl Viewer {
     }
 
     /// Whether an overlay is shown. Throws for an unknown name.
-    pub fn overlay(&self, #[wasm_bindgen(unchecked_param_type = "OverlayName")] name: JsValue) -> Result<bool, JsValue> {
+    pub fn overlay(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "OverlayName")] name: JsValue,
+    ) -> Result<bool, JsValue> {
         let name = &string_arg(&name, "the overlay name")?;
-        self.state.borrow().shown.get(name).ok_or_else(|| unknown_overlay(name))
+        self.state
+            .borrow()
+            .shown
+            .get(name)
+            .ok_or_else(|| unknown_overlay(name))
     }
 
     /// `'pose'` (drag joints; the default) or `'sketch'` (draw palm lines
@@ -937,12 +1080,19 @@ impl Viewer {
 
     /// Sets the mode. Throws for anything but `'pose'` or `'sketch'`.
     #[wasm_bindgen(setter)]
-    pub fn set_mode(&mut self, #[wasm_bindgen(unchecked_param_type = "'pose' | 'sketch'")] mode: JsValue) -> Result<(), JsValue> {
+    pub fn set_mode(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "'pose' | 'sketch'")] mode: JsValue,
+    ) -> Result<(), JsValue> {
         let mode = &string_arg(&mode, "the mode")?;
         let m = match mode.as_str() {
             "pose" => Mode::Pose,
             "sketch" => Mode::Sketch,
-            _ => return Err(js_error(&format!("mode must be 'pose' or 'sketch', not {mode:?}"))),
+            _ => {
+                return Err(js_error(&format!(
+                    "mode must be 'pose' or 'sketch', not {mode:?}"
+                )))
+            }
         };
         self.with(|s| {
             s.finish_gesture(false);
@@ -964,12 +1114,15 @@ impl Viewer {
         radians: f64,
     ) -> Result<f32, JsValue> {
         let name = &string_arg(&name, "the DOF name")?;
-        let i = DOFS
-            .iter()
-            .position(|d| d.name == name)
-            .ok_or_else(|| js_error(&format!("unknown DOF {name:?}; names look like \"index.mcp.flex\"")))?;
+        let i = DOFS.iter().position(|d| d.name == name).ok_or_else(|| {
+            js_error(&format!(
+                "unknown DOF {name:?}; names look like \"index.mcp.flex\""
+            ))
+        })?;
         if !radians.is_finite() {
-            return Err(js_error(&format!("not a finite number: angle {radians} for {name}")));
+            return Err(js_error(&format!(
+                "not a finite number: angle {radians} for {name}"
+            )));
         }
         self.with(|s| {
             s.tween = None;
@@ -978,7 +1131,11 @@ impl Viewer {
                 s.history.seal();
             }
             s.last_slider = now;
-            let v = s.shared.get_mut().set_angle(name, radians as f32).unwrap_or(0.0);
+            let v = s
+                .shared
+                .get_mut()
+                .set_angle(name, radians as f32)
+                .unwrap_or(0.0);
             s.record(Some(i));
             Ok(v)
         })
@@ -1001,7 +1158,9 @@ impl Viewer {
         let name = &string_arg(&name, "the preset name")?;
         let seconds = seconds.unwrap_or(PRESET_SECONDS);
         if !seconds.is_finite() || seconds < 0.0 {
-            return Err(js_error(&format!("seconds must be a number ≥ 0, not {seconds}")));
+            return Err(js_error(&format!(
+                "seconds must be a number ≥ 0, not {seconds}"
+            )));
         }
         self.with(|s| {
             s.finish_gesture(false);
@@ -1033,7 +1192,10 @@ impl Viewer {
     /// Restores a state string from `Hand.encodeState` (pose and palm
     /// lines) as one undo step. Throws, changing nothing, for a bad string.
     #[wasm_bindgen(js_name = setState)]
-    pub fn set_state(&mut self, #[wasm_bindgen(unchecked_param_type = "string")] state: JsValue) -> Result<(), JsValue> {
+    pub fn set_state(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] state: JsValue,
+    ) -> Result<(), JsValue> {
         let state = &string_arg(&state, "the state string")?;
         self.with(|s| {
             s.tween = None;
@@ -1097,7 +1259,10 @@ impl Viewer {
     /// Puts a ball (35 mm radius) on the open palm and closes the hand on
     /// it, or takes it away and gives the previous pose back.
     #[wasm_bindgen(js_name = setBall)]
-    pub fn set_ball(&mut self, #[wasm_bindgen(unchecked_param_type = "boolean")] on: JsValue) -> Result<(), JsValue> {
+    pub fn set_ball(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "boolean")] on: JsValue,
+    ) -> Result<(), JsValue> {
         let on = bool_arg(&on, "setBall's argument")?;
         self.with(|s| {
             if on == s.ball.is_some() {
@@ -1113,7 +1278,8 @@ impl Viewer {
             } else {
                 let saved = *hand.angles();
                 // Set on the open palm, as one puts a ball in a hand.
-                hand.set_preset("flat").map_err(|e| js_error(&e.to_string()))?;
+                hand.set_preset("flat")
+                    .map_err(|e| js_error(&e.to_string()))?;
                 hand.update();
                 let palm = hand.palm();
                 let (p, n) = palm.point_normal(&palm.surface().basis_at(0.5, 0.5));
@@ -1121,14 +1287,24 @@ impl Viewer {
                 let n = if facing < 0.0 { -n } else { n };
                 let center = p + n * (BALL_RADIUS + BALL_GAP);
                 let id = hand
-                    .add_object(crate::hand::collide::Shape::Sphere { center, radius: BALL_RADIUS })
+                    .add_object(crate::hand::collide::Shape::Sphere {
+                        center,
+                        radius: BALL_RADIUS,
+                    })
                     .map_err(|e| js_error(&e.to_string()))?;
                 if let Err(e) = hand.grasp(id) {
                     let _ = hand.remove_object(id);
                     let _ = hand.set_angles(&saved);
                     return Err(js_error(&e.to_string()));
                 }
-                s.ball = Some(BallState { id, ball: Ball { center, radius: BALL_RADIUS }, saved });
+                s.ball = Some(BallState {
+                    id,
+                    ball: Ball {
+                        center,
+                        radius: BALL_RADIUS,
+                    },
+                    saved,
+                });
             }
             drop(hand);
             s.history.seal();
@@ -1139,12 +1315,23 @@ impl Viewer {
 
     /// The ball, `{ id, center: [x, y, z], radius }` in the hand's
     /// coordinates, or `undefined` when there is none.
-    #[wasm_bindgen(getter, unchecked_return_type = "{ id: number; center: number[]; radius: number } | undefined")]
+    #[wasm_bindgen(
+        getter,
+        unchecked_return_type = "{ id: number; center: number[]; radius: number } | undefined"
+    )]
     pub fn ball(&self) -> JsValue {
         let s = self.state.borrow();
-        let Some(b) = &s.ball else { return JsValue::UNDEFINED };
+        let Some(b) = &s.ball else {
+            return JsValue::UNDEFINED;
+        };
         let o = js_sys::Object::new();
-        let c: js_sys::Array = b.ball.center.to_array().iter().map(|x| JsValue::from(*x)).collect();
+        let c: js_sys::Array = b
+            .ball
+            .center
+            .to_array()
+            .iter()
+            .map(|x| JsValue::from(*x))
+            .collect();
         let _ = js_sys::Reflect::set(&o, &"id".into(), &b.id.into());
         let _ = js_sys::Reflect::set(&o, &"center".into(), &c);
         let _ = js_sys::Reflect::set(&o, &"radius".into(), &b.ball.radius.into());
@@ -1183,7 +1370,10 @@ impl Viewer {
     }
 
     /// The camera: `{ yaw, pitch, zoom }` (see `setView`).
-    #[wasm_bindgen(getter, unchecked_return_type = "{ yaw: number; pitch: number; zoom: number }")]
+    #[wasm_bindgen(
+        getter,
+        unchecked_return_type = "{ yaw: number; pitch: number; zoom: number }"
+    )]
     pub fn view(&self) -> JsValue {
         let s = self.state.borrow();
         let o = js_sys::Object::new();
@@ -1266,9 +1456,12 @@ impl Viewer {
             .handles
             .iter()
             .position(|h| h.name == name)
-            .ok_or_else(|| js_error(&format!("unknown handle {name:?}; see Viewer.handleNames()")))?;
-        Ok(s
-            .handle_px(i, &s.view())
+            .ok_or_else(|| {
+                js_error(&format!(
+                    "unknown handle {name:?}; see Viewer.handleNames()"
+                ))
+            })?;
+        Ok(s.handle_px(i, &s.view())
             .filter(|p| p.x >= 0.0 && p.y >= 0.0 && p.x <= s.size.x && p.y <= s.size.y)
             .map(|p| vec![p.x, p.y]))
     }
@@ -1283,14 +1476,22 @@ impl Viewer {
         let s = self.state.borrow();
         let hand = s.hand();
         let palm = hand.palm();
-        let (p, _) = palm.point_normal(&palm.surface().basis_at(u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)));
+        let (p, _) = palm.point_normal(
+            &palm
+                .surface()
+                .basis_at(u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)),
+        );
         let (px, _) = s.view().project(s.model.transform_point3(p))?;
-        (px.x >= 0.0 && px.y >= 0.0 && px.x <= s.size.x && px.y <= s.size.y).then(|| vec![px.x, px.y])
+        (px.x >= 0.0 && px.y >= 0.0 && px.x <= s.size.x && px.y <= s.size.y)
+            .then(|| vec![px.x, px.y])
     }
 
     /// Asks for a frame (redraws happen by themselves after changes; this
     /// is for a canvas restyled from outside).
     pub fn redraw(&mut self) {
-        self.with(|s| s.draw_dirty = true);
+        self.with(|s| {
+            s.restyle = true;
+            s.draw_dirty = true;
+        });
     }
 }

@@ -6,7 +6,7 @@
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage } from './harness.mjs';
+import { DOCS, openPage, settle as settlePage } from './harness.mjs';
 
 // Camera turns from the viewer's framed view, made with the mouse as a
 // visitor would: yaw and pitch (radians), then a zoom factor.
@@ -37,17 +37,7 @@ async function waitForFrameAfter(n) {
   await page.waitForFunction((n) => window.__sweephand.frames > n, n, { timeout: 20_000 });
 }
 
-/** Waits until no animation runs and no frame has been drawn for 300 ms. */
-async function settle() {
-  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
-  let last = await frames();
-  for (;;) {
-    await page.waitForTimeout(300);
-    const now = await frames();
-    if (now === last) return;
-    last = now;
-  }
-}
+const settle = () => settlePage(page);
 
 /** Clicks a checkbox of the panel into `on`, and waits for the redraw. */
 async function setBox(testid, on) {

@@ -38,3 +38,16 @@ export async function openPage(path, viewport) {
   };
   return { server, browser, page, problems, close };
 }
+
+/** Waits until no animation runs on `page` and no frame has been drawn for 300 ms. */
+export async function settle(page) {
+  const frames = () => page.evaluate(() => window.__sweephand.frames);
+  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
+  let last = await frames();
+  for (;;) {
+    await page.waitForTimeout(300);
+    const now = await frames();
+    if (now === last) return;
+    last = now;
+  }
+}

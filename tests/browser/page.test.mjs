@@ -11,7 +11,7 @@ import { randomBytes } from 'node:crypto';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, ROOT, openPage } from './harness.mjs';
+import { DOCS, ROOT, openPage, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1000, height: 720 };
 const WEBXR_GLB = join(ROOT, '..', 'shared', 'hands', 'webxr-generic-hand-right.glb');
@@ -45,17 +45,7 @@ const frames = (p = page) => p.evaluate(() => window.__sweephand.frames);
 const angles = (p = page) => p.evaluate(() => window.__sweephand.hand.dofNames().map((n) => window.__sweephand.hand.angle(n)));
 const lastError = (p = page) => p.evaluate(() => window.__sweephand.lastError);
 
-/** Waits until no animation runs and no frame has been drawn for 300 ms. */
-async function settle(p = page) {
-  await p.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
-  let last = await frames(p);
-  for (;;) {
-    await p.waitForTimeout(300);
-    const now = await frames(p);
-    if (now === last) return;
-    last = now;
-  }
-}
+const settle = (p = page) => settlePage(p);
 
 /** Keeps the canvas pixels in the page under `key`; returns the fraction of skin-coloured pixels. */
 function grab(key, p = page) {

@@ -5,7 +5,7 @@
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage } from './harness.mjs';
+import { DOCS, openPage, settle as settlePage } from './harness.mjs';
 
 // From the palm side and a little below the fingers: Viewer.facePalm(), then
 // an orbit drag and the wheel (radians, and a zoom factor).
@@ -29,17 +29,7 @@ after(async () => {
 
 const frames = () => page.evaluate(() => window.__sweephand.frames);
 
-/** Waits until no animation runs and no frame has been drawn for 300 ms. */
-async function settle() {
-  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
-  let last = await frames();
-  for (;;) {
-    await page.waitForTimeout(300);
-    const now = await frames();
-    if (now === last) return;
-    last = now;
-  }
-}
+const settle = () => settlePage(page);
 
 /** Faces the palm, then turns by an orbit drag (2π per canvas width, or per 400 px) and zooms with the wheel. */
 async function lookAtPalm({ yaw, pitch, zoom }) {

@@ -10,7 +10,7 @@
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage } from './harness.mjs';
+import { DOCS, openPage, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1100, height: 760 };
 
@@ -35,17 +35,7 @@ const angle = (name) => page.evaluate((n) => window.__sweephand.hand.angle(n), n
 const angles = () => page.evaluate(() => window.__sweephand.hand.dofNames().map((n) => window.__sweephand.hand.angle(n)));
 const lineCount = () => page.evaluate(() => window.__sweephand.hand.palmLines().length);
 
-/** Waits until no animation runs and no frame has been drawn for 300 ms. */
-async function settle() {
-  await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
-  let last = await frames();
-  for (;;) {
-    await page.waitForTimeout(300);
-    const now = await frames();
-    if (now === last) return;
-    last = now;
-  }
-}
+const settle = () => settlePage(page);
 
 /**
  * Copies the canvas (the WebGL context keeps its drawing buffer) into the
