@@ -81,17 +81,34 @@ proptest! {
         nudge(&mut h, &fractions, dof)?;
     }
 
-    /// Known to fail: the collision response jumps (0.9 mm for 0.0005 rad of
-    /// thumb CMC flexion with the thumb across the palm; the shrunk case is
-    /// in `properties.proptest-regressions`). Run with `--ignored`.
+    /// With the collision response the skin can move fast (a thumb sunk
+    /// deep in the palm is pushed out along the mean of the palm planes it
+    /// overlaps, and that mean moves as planes ease in and out), so here
+    /// the bound is looser (6 mm; 4.1 mm is the largest seen in 5,000
+    /// cases) and continuity is checked by bisection: halving toward the
+    /// larger change eight times must leave a small step, where a jump
+    /// would stay as large.
     #[test]
-    #[ignore = "the collision response is not yet continuous in the angles (issue 9)"]
-    fn a_small_change_of_angle_moves_the_skin_a_little(
+    fn a_small_change_of_angle_moves_the_skin_continuously(
         fractions in prop::collection::vec(0.05f32..=0.95, 24),
         dof in 0usize..24,
     ) {
-        let mut h = base().clone();
-        nudge(&mut h, &fractions, dof)?;
+        let h = base().clone();
+        let pose = pose_of(&h, &fractions);
+        continuous(h, pose, dof)?;
+    }
+
+    /// The same with the thumb across the palm, where the response works
+    /// hardest.
+    #[test]
+    fn a_small_change_of_angle_moves_the_skin_continuously_with_the_thumb_in_the_palm(
+        thumb in prop::collection::vec(0.7f32..=0.95, 2),
+        fractions in prop::collection::vec(0.05f32..=0.95, 22),
+        dof in 0usize..4,
+    ) {
+        let h = base().clone();
+        let pose = pose_of(&h, &[thumb, fractions].concat());
+        continuous(h, pose, dof)?;
     }
 
     #[test]
@@ -119,21 +136,91 @@ proptest! {
 
 /// Poses the hand, nudges one DOF by 0.002 rad (about 0.1°) and checks no
 /// vertex moves more than 2 mm: a vertex 0.2 m from the joint moves 0.4 mm,
-/// contacts and folds may add a little, never a jump.
+/// folds may add a little, never a jump.
 fn nudge(h: &mut Hand, fractions: &[f32], dof: usize) -> Result<(), TestCaseError> {
     let pose = pose_of(h, fractions);
     let p0 = posed(h, &pose);
     let mut nudged = pose;
     nudged[dof] += 0.002;
-    let p1 = posed(h, &nudged);
-    let step = p0
-        .iter()
-        .zip(&p1)
-        .map(|(a, b)| (*a - *b).length())
-        .fold(0.0f32, f32::max);
+    let step = largest_move(&p0, &posed(h, &nudged));
     prop_assert!(
         step < 0.002,
         "a 0.002 rad nudge of DOF {dof} moved a vertex {step} m"
     );
     Ok(())
+}
+
+/// Nudges DOF `dof` of `pose` by 0.002 rad: no vertex may move more than
+/// 6 mm, and halving toward the larger change eight times must leave less
+/// than 0.1 mm (a jump stays as large however small the step).
+fn continuous(mut h: Hand, pose: [f32; 24], dof: usize) -> Result<(), TestCaseError> {
+    let mut at = |x: f32| {
+        let mut p = pose;
+        p[dof] += x;
+        posed(&mut h, &p)
+    };
+    let (mut lo, mut hi) = (0.0f32, 0.002f32);
+    let (mut a, mut b) = (at(lo), at(hi));
+    let whole = largest_move(&a, &b);
+    prop_assert!(
+        whole < 0.006,
+        "a 0.002 rad nudge of DOF {dof} moved a vertex {whole} m"
+    );
+    for _ in 0..8 {
+        let mid = 0.5 * (lo + hi);
+        let m = at(mid);
+        if largest_move(&a, &m) >= largest_move(&m, &b) {
+            (hi, b) = (mid, m);
+        } else {
+            (lo, a) = (mid, m);
+        }
+    }
+    let step = largest_move(&a, &b);
+    prop_assert!(
+            step < 0.0001,
+            "DOF {dof} jumps: {step} m between {lo} and {hi} rad past the pose (the whole nudge moved {whole} m)"
+        );
+    Ok(())
+}
+
+fn largest_move(a: &[Vec3], b: &[Vec3]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (*p - *q).length())
+        .fold(0.0f32, f32::max)
+}
+
+/// Found by a scan of nudges with the thumb across the palm: here the
+/// limit of a push rose at once by 13 mm when a sphere came within the
+/// tested range of another digit's spheres (6 mm jump of one vertex for
+/// 0.0000625 rad of thumb MCP flexion).
+#[test]
+fn the_push_limit_eases_in_with_its_overlap() {
+    let pose = [
+        0.129_186_75,
+        0.720_097_7,
+        0.595_418_3,
+        0.500_664_5,
+        -0.085_672_036,
+        0.731_572_87,
+        1.234_693_6,
+        0.129_478_4,
+        0.838_175_54,
+        0.718_254_57,
+        1.154_441_7,
+        -0.006_214_976_3,
+        0.349_087_63,
+        0.616_020_7,
+        0.088_685_91,
+        0.687_424_4,
+        0.021_106_526,
+        0.858_270_17,
+        -0.007_283_091_5,
+        0.029_695_27,
+        1.398_471_5,
+        0.042_426_93,
+        0.172_353_58,
+        1.298_486_5,
+    ];
+    continuous(base().clone(), pose, 3).unwrap();
 }

@@ -343,7 +343,9 @@ impl Accum {
         self.point += point * w;
         self.normal += normal * w;
         self.strength = self.strength.max(s);
-        self.reach = self.reach.max(reach);
+        // Eased like the strength, or an overlap at the edge of what is
+        // tested would raise the limit of the push all at once.
+        self.reach = self.reach.max(reach * fade);
     }
 }
 
@@ -399,6 +401,8 @@ pub struct Collisions {
     /// Flexion DOFs per digit, for culling.
     flex: [[Option<usize>; 3]; 5],
     moved: u32,
+    /// The skin as it was before the response (scratch, one per vertex).
+    before: Vec<Vec3>,
 }
 
 /// Which digit, and how far along it, a vertex's skin is: `None` for the
@@ -650,6 +654,7 @@ impl Collisions {
             dropped: 0,
             flex,
             moved: 0,
+            before: vec![Vec3::ZERO; n],
         })
     }
 
@@ -992,10 +997,13 @@ impl Collisions {
                         continue;
                     }
                     // A disc of radius `half`, its edge eased over as much
-                    // again; a centre far behind the plane is eased out.
+                    // again. A centre behind the plane is eased out from
+                    // half a radius in front to half a radius behind: a
+                    // sphere sunk that deep lies among planes facing
+                    // different ways, and their mean says little.
                     let fade = cull
                         * (1.0 - smoothstep((lateral - half) / half))
-                        * smoothstep((h + 2.0 * r) / r);
+                        * smoothstep((h + 0.5 * r) / r);
                     // Beside its disc, a plane reports a sphere in front of
                     // it by what overlap is left after the distance from the
                     // disc (so a contact does not appear at full depth as a
@@ -1059,6 +1067,12 @@ impl Collisions {
     /// (called with `respond`), then out of the objects. Allocates nothing.
     pub fn respond(&mut self, positions: &mut [Vec3]) {
         let mut moved = 0;
+        // How far a push fades with distance from its contact is judged
+        // where the skin was before any push: judged after earlier pushes,
+        // each fade's slope would multiply the next, and overlapping
+        // primitives would turn a small change of pose into a large one.
+        let before = &mut self.before[..positions.len()];
+        before.copy_from_slice(positions);
         let base = self.spheres.len();
         for (prim, acc) in self.accum.iter().enumerate() {
             // The separating planes of this primitive, one per part it
@@ -1070,17 +1084,24 @@ impl Collisions {
                     continue;
                 }
                 let point = a.point / a.weight;
-                let n = a.normal.normalize_or_zero();
-                if n == Vec3::ZERO {
+                // Where the overlaps' normals disagree (a sphere sunk among
+                // planes that face different ways) their mean turns fast
+                // with the pose and says little: the push fades out as the
+                // normals' agreement (the length of their weighted mean)
+                // drops from 0.6 to 0.3.
+                let agree = a.normal.length() / a.weight;
+                let strength = a.strength * smoothstep((agree - 0.3) / 0.3);
+                if strength <= 0.0 {
                     continue;
                 }
+                let n = a.normal / (agree * a.weight);
                 // Never farther than the primitives overlap (plus the soft
                 // zone): skin far past the plane lies there for another
                 // reason (the plane stands for a small disc or sphere, or the
                 // primitives only near each other), and pushing it all the
                 // way would flatten the part.
                 let limit = (a.reach - MARGIN).max(0.0) + SOFT;
-                active[count] = (n, n.dot(point), point, limit, a.strength);
+                active[count] = (n, n.dot(point), point, limit, strength);
                 count += 1;
             }
             if count == 0 {
@@ -1105,7 +1126,8 @@ impl Collisions {
                     if push <= 0.0 {
                         continue;
                     }
-                    let fade = 1.0 - smoothstep(((*p - point).length() - reach) / reach);
+                    let fade =
+                        1.0 - smoothstep(((before[v as usize] - point).length() - reach) / reach);
                     if fade > 0.0 {
                         *p -= n * (push * fade * strength);
                         moved += 1;
