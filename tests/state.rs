@@ -1,7 +1,11 @@
 //! The pose-sharing codec: round trips, sizes, a frozen version-1 string,
 //! and bad strings that must leave the hand as it was.
 
+#[path = "common/raw_state.rs"]
+mod raw_state;
+
 use glam::Vec2;
+use raw_state::encode_raw;
 use sweephand::hand::state::{self, MAX_CHARS};
 use sweephand::hand::{Hand, Side};
 
@@ -200,32 +204,4 @@ fn bad_strings_are_refused_with_a_reason_and_change_nothing() {
     body.extend([1, 10, 10, 0, 1, 0, 0, 0]);
     let e = state::decode(&encode_raw(&body)).unwrap_err().to_string();
     assert!(e.contains("a line needs 2"), "{e}");
-}
-
-/// Base64url of raw bytes plus their checksum, for hand-made strings.
-fn encode_raw(body: &[u8]) -> String {
-    let mut crc = 0xffffu16;
-    let len = (body.len() as u16).to_be_bytes();
-    for &b in len.iter().chain(body) {
-        crc ^= (b as u16) << 8;
-        for _ in 0..8 {
-            crc = if crc & 0x8000 != 0 {
-                (crc << 1) ^ 0x1021
-            } else {
-                crc << 1
-            };
-        }
-    }
-    let mut all = body.to_vec();
-    all.extend_from_slice(&crc.to_be_bytes());
-    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
-    let mut out = String::new();
-    for c in all.chunks(3) {
-        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..=c.len() {
-            out.push(A[((n >> (18 - 6 * k)) & 63) as usize] as char);
-        }
-    }
-    out
 }

@@ -29,6 +29,9 @@ pub enum HandError {
     NotFinite(String),
     /// Any other argument that is out of its documented range.
     InvalidArgument(String),
+    /// A mesh over the documented size limits
+    /// ([`crate::hand::mesh::MAX_VERTICES`], [`crate::hand::mesh::MAX_TRIANGLES`]).
+    TooLarge(String),
 }
 
 impl fmt::Display for HandError {
@@ -50,6 +53,7 @@ impl fmt::Display for HandError {
             }
             HandError::NotFinite(m) => write!(f, "not a finite number: {m}"),
             HandError::InvalidArgument(m) => write!(f, "invalid argument: {m}"),
+            HandError::TooLarge(m) => write!(f, "the mesh is too large: {m}"),
         }
     }
 }

@@ -121,7 +121,7 @@ use json::mesh::{Mode, Semantic};
 use json::validation::Checked;
 
 use super::error::HandError;
-use super::mesh::{Mesh, SkinWeights};
+use super::mesh::{check_size, Mesh, SkinWeights};
 use super::skeleton::{Digit, JointId, RestJoints, Side, JOINT_COUNT};
 
 /// A hand read from a `.glb`, in world space (metres), in the skin's rest
@@ -1016,7 +1016,24 @@ fn choose_skinned_node(root: &json::Root, tree: &NodeTree) -> Result<Chosen, Han
             ));
         }
     }
-    if let Some((chosen, _)) = best {
+    if let Some((chosen, vertices)) = best {
+        // Refused before anything is read: a mesh over the limits would
+        // take seconds and hundreds of megabytes to bind.
+        let triangles = root.meshes[chosen.mesh]
+            .primitives
+            .iter()
+            .filter(|p| is_triangles(p))
+            .filter_map(|p| {
+                p.indices
+                    .or_else(|| {
+                        p.attributes
+                            .get(&Checked::Valid(Semantic::Positions))
+                            .copied()
+                    })
+                    .and_then(|a| root.accessors.get(a.value()))
+            })
+            .fold(0u64, |acc, a| acc.saturating_add(a.count.0 / 3));
+        check_size(&format!("mesh {}", chosen.mesh), vertices, triangles)?;
         return Ok(chosen);
     }
     if root.meshes.is_empty() {

@@ -20,6 +20,29 @@ pub struct SkinWeights {
     pub weights: Vec<[f32; 4]>,
 }
 
+/// The most vertices a hand may have. Binding costs about 5 µs a vertex
+/// natively (a 776,000-vertex hand took 3.6 s and 440 MB, and 55 ms an
+/// update), so larger meshes are refused rather than freezing the page;
+/// simplify them first.
+pub const MAX_VERTICES: usize = 300_000;
+/// The most triangles a hand may have.
+pub const MAX_TRIANGLES: usize = 2 * MAX_VERTICES;
+
+/// The error for a mesh over the size limits, if it is.
+pub(crate) fn check_size(what: &str, vertices: u64, triangles: u64) -> Result<(), HandError> {
+    if vertices > MAX_VERTICES as u64 {
+        return Err(HandError::TooLarge(format!(
+            "{what} has {vertices} vertices; a hand may have at most {MAX_VERTICES} (simplify it first)"
+        )));
+    }
+    if triangles > MAX_TRIANGLES as u64 {
+        return Err(HandError::TooLarge(format!(
+            "{what} has {triangles} triangles; a hand may have at most {MAX_TRIANGLES} (simplify it first)"
+        )));
+    }
+    Ok(())
+}
+
 /// A triangle mesh in metres.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {
@@ -47,10 +70,12 @@ impl Mesh {
         self.indices.len() / 3
     }
 
-    /// Checks the mesh is usable: at least one triangle, indices in range,
-    /// finite positions, attribute arrays of the vertex count.
+    /// Checks the mesh is usable: at least one triangle, no more than
+    /// [`MAX_VERTICES`] and [`MAX_TRIANGLES`], indices in range, finite
+    /// positions, attribute arrays of the vertex count.
     pub fn validate(&self) -> Result<(), HandError> {
         let n = self.positions.len();
+        check_size("the mesh", n as u64, (self.indices.len() / 3) as u64)?;
         if n == 0 || self.indices.len() < 3 {
             return Err(HandError::NoMesh("the mesh has no triangles".into()));
         }
