@@ -51,3 +51,22 @@ export async function settle(page) {
     last = now;
   }
 }
+
+/** The angles `preset` gives a fresh built-in hand of the page's side at 7,500 vertices (the page's default). */
+export function presetAngles(page, preset) {
+  return page.evaluate((preset) => {
+    const s = window.__sweephand;
+    const h = s.hand.constructor.default({ side: s.hand.side, resolution: 7500 });
+    h.setPreset(preset);
+    const out = h.dofNames().map((n) => h.angle(n));
+    h.free();
+    return out;
+  }, preset);
+}
+
+/** Asserts two angle lists agree within 1e-5 rad. */
+export function assertAnglesEqual(actual, expected, what) {
+  assert.equal(actual.length, expected.length);
+  const worst = Math.max(...actual.map((a, i) => Math.abs(a - expected[i])));
+  assert.ok(worst < 1e-5, `${what}: angles differ by up to ${worst} rad`);
+}

@@ -10,7 +10,7 @@
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage, settle as settlePage } from './harness.mjs';
+import { DOCS, assertAnglesEqual, openPage, presetAngles, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1100, height: 760 };
 
@@ -148,23 +148,7 @@ async function clickPreset(name) {
 }
 
 /** The angles of `preset` on a fresh built-in hand like the page's (7,500 vertices). */
-function referencePreset(preset) {
-  return page.evaluate((preset) => {
-    const s = window.__sweephand;
-    const H = s.hand.constructor;
-    const h = H.default({ side: s.hand.side, resolution: 7500 });
-    h.setPreset(preset);
-    const out = h.dofNames().map((n) => h.angle(n));
-    h.free();
-    return out;
-  }, preset);
-}
-
-function assertAnglesEqual(actual, expected, what) {
-  assert.equal(actual.length, expected.length);
-  const worst = Math.max(...actual.map((a, i) => Math.abs(a - expected[i])));
-  assert.ok(worst < 1e-5, `${what}: angles differ by up to ${worst} rad`);
-}
+const referencePreset = (preset) => presetAngles(page, preset);
 
 function assertNoProblems() {
   assert.deepEqual(problems, [], 'the page logged errors');
