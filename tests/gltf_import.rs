@@ -1340,3 +1340,33 @@ fn random_corruption_never_panics() {
     }
     assert!(outcomes[0] > 0 && outcomes[1] > 0, "{outcomes:?}");
 }
+
+/// The WebXR file's JSON chunk and BIN chunk.
+fn webxr_parts() -> (String, Vec<u8>) {
+    let len = u32::from_le_bytes(WEBXR[12..16].try_into().unwrap()) as usize;
+    let json = String::from_utf8(WEBXR[20..20 + len].to_vec()).unwrap();
+    (json.trim_end().to_string(), WEBXR[20 + len + 8..].to_vec())
+}
+
+#[test]
+fn the_armature_scale_is_applied() {
+    // The WebXR file's root node "Armature" holds every joint and the
+    // mesh; scaled by 2 it is a hand twice the size, in the same place
+    // relative to the scaled root.
+    let (json, bin) = webxr_parts();
+    let at = json
+        .find("\"name\":\"Armature\"")
+        .expect("an Armature node");
+    let scaled = format!("{}\"scale\":[2,2,2],{}", &json[..at], &json[at..]);
+    let a = import_ok(WEBXR);
+    let b = import_ok(&glb::glb(&scaled, Some(&bin)));
+    for (p, q) in a.mesh.positions.iter().zip(&b.mesh.positions) {
+        assert!((*p * 2.0 - *q).length() < 1e-5, "{p} → {q}");
+    }
+    for j in JointId::ALL {
+        assert!(
+            (a.joints.get(j) * 2.0 - b.joints.get(j)).length() < 1e-5,
+            "{j:?}"
+        );
+    }
+}

@@ -648,6 +648,30 @@ impl JsHand {
         o.into()
     }
 
+    /// How the skin looks: the loaded file's material (its factors;
+    /// textures are not carried), or the built-in skin. `baseColor` is
+    /// linear RGBA, as glTF's `baseColorFactor`; `toGlb()` writes it. A
+    /// copy.
+    #[wasm_bindgen(
+        getter,
+        unchecked_return_type = "{ name: string; baseColor: [number, number, number, number]; metallic: number; roughness: number; doubleSided: boolean }"
+    )]
+    pub fn material(&self) -> JsValue {
+        let hand = self.hand();
+        let m = hand.material();
+        let o = js_sys::Object::new();
+        set(&o, "name", &m.name.as_str().into());
+        let color = js_sys::Array::new();
+        for c in m.base_color {
+            color.push(&c.into());
+        }
+        set(&o, "baseColor", &color.into());
+        set(&o, "metallic", &m.metallic.into());
+        set(&o, "roughness", &m.roughness.into());
+        set(&o, "doubleSided", &m.double_sided.into());
+        o.into()
+    }
+
     /// `'sweep'`, `'lbs'` or `'dqs'` (see `setMethod`).
     #[wasm_bindgen(getter, unchecked_return_type = "'sweep' | 'lbs' | 'dqs'")]
     pub fn method(&self) -> String {

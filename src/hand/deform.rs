@@ -17,7 +17,7 @@ use super::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
 use super::error::HandError;
 use super::fold::Folding;
 use super::gltf_import;
-use super::mesh::{compute_normals, Mesh, WeldMap};
+use super::mesh::{compute_normals, Material, Mesh, WeldMap};
 use super::palm::{self, Palm, PalmLine};
 use super::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
 use super::skinning::{Method, Skinning};
@@ -69,6 +69,7 @@ pub const CREASE_DEPTH: f32 = 0.0012;
 #[derive(Debug, Clone)]
 pub struct Hand {
     rest: Mesh,
+    material: Material,
     weld: WeldMap,
     rig: Rig,
     limits: [(f32, f32); DOF_COUNT],
@@ -127,7 +128,11 @@ impl Hand {
     /// A rigged glTF 2.0 hand from the bytes of a `.glb` file.
     pub fn from_glb(bytes: &[u8]) -> Result<Hand, HandError> {
         let imported = gltf_import::import_glb(bytes)?;
-        Hand::from_mesh(imported.mesh, imported.joints, imported.side_hint)
+        let mut hand = Hand::from_mesh(imported.mesh, imported.joints, imported.side_hint)?;
+        if let Some(m) = imported.material {
+            hand.material = m;
+        }
+        Ok(hand)
     }
 
     /// A hand from a mesh in its rest pose and the rest joint centres.
@@ -170,6 +175,7 @@ impl Hand {
         )?;
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &sweeps, n);
         let mut hand = Hand {
+            material: Material::skin(),
             method: Method::Sweep,
             skinning,
             palm,
@@ -202,6 +208,13 @@ impl Hand {
     #[must_use]
     pub fn side(&self) -> Side {
         self.rig.side
+    }
+
+    /// How the skin looks: the loaded file's material, or the built-in
+    /// skin ([`Material::skin`]). Exports carry it.
+    #[must_use]
+    pub fn material(&self) -> &Material {
+        &self.material
     }
 
     /// The mesh in its rest pose, as given.

@@ -1,7 +1,8 @@
 //! Writing the posed hand as a glTF 2.0 binary (`.glb`).
 //!
-//! The mesh carries positions, normals, triangle indices and, when the input
-//! had them, its texture coordinates. Skinned, it also carries the 25-joint
+//! The mesh carries positions, normals, triangle indices, its material
+//! ([`Hand::material`]: the loaded file's factors, or the built-in skin)
+//! and, when the input had them, its texture coordinates. Skinned, it also carries the 25-joint
 //! skeleton (WebXR joint names, rooted at the wrist), posed as the hand is,
 //! with that pose as the bind pose, and four joint weights a vertex derived
 //! from the sweep binding (the LBS/DQS baselines' weights,
@@ -227,8 +228,21 @@ pub fn export_glb(hand: &Hand, skinned: bool) -> Vec<u8> {
             None => format!(r#"{{"buffer":0,"byteOffset":{offset},"byteLength":{length}}}"#),
         })
         .collect();
+    let m = hand.material();
+    let [r, g, b, a] = m.base_color.map(num);
+    let material = format!(
+        r#"{{"name":{},"pbrMetallicRoughness":{{"baseColorFactor":[{r},{g},{b},{a}],"metallicFactor":{},"roughnessFactor":{}}}{}}}"#,
+        gltf::json::serialize::to_string(&m.name).unwrap_or_else(|_| "\"skin\"".into()),
+        num(m.metallic),
+        num(m.roughness),
+        if m.double_sided {
+            r#","doubleSided":true"#
+        } else {
+            ""
+        }
+    );
     let json = format!(
-        r#"{{"asset":{{"version":"2.0","generator":"sweephand {}"}},"scene":0,"scenes":[{{"nodes":[{roots}]}}],"nodes":[{}],"meshes":[{{"name":"hand","primitives":[{{"attributes":{{{}}},"indices":{indices},"mode":4}}]}}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{}}}]{extra}}}"#,
+        r#"{{"asset":{{"version":"2.0","generator":"sweephand {}"}},"scene":0,"scenes":[{{"nodes":[{roots}]}}],"nodes":[{}],"materials":[{material}],"meshes":[{{"name":"hand","primitives":[{{"attributes":{{{}}},"indices":{indices},"material":0,"mode":4}}]}}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{}}}]{extra}}}"#,
         env!("CARGO_PKG_VERSION"),
         all_nodes.join(","),
         attributes.join(","),

@@ -121,7 +121,7 @@ use json::mesh::{Mode, Semantic};
 use json::validation::Checked;
 
 use super::error::HandError;
-use super::mesh::{check_size, Mesh, SkinWeights};
+use super::mesh::{check_size, Material, Mesh, SkinWeights};
 use super::skeleton::{Digit, JointId, RestJoints, Side, JOINT_COUNT};
 
 /// A hand read from a `.glb`, in world space (metres), in the skin's rest
@@ -137,6 +137,9 @@ pub struct ImportedHand {
     /// Side named by the file (joint names like `Left`/`Right`, `_l`/`_r`,
     /// `mixamorig:LeftHand`), if any.
     pub side_hint: Option<Side>,
+    /// The material of the mesh's first triangle primitive that has one
+    /// (its factors; textures are not carried).
+    pub material: Option<Material>,
 }
 
 /// Largest number of elements read from one accessor.
@@ -274,6 +277,39 @@ pub fn import_glb(bytes: &[u8]) -> Result<ImportedHand, HandError> {
             positions: joint_positions,
         },
         side_hint: rig.side,
+        material: read_material(&root, chosen.mesh),
+    })
+}
+
+/// The first material a triangle primitive of the mesh names, its factors
+/// clamped into their ranges; `None` when there is none (or it does not
+/// exist).
+fn read_material(root: &json::Root, mesh: usize) -> Option<Material> {
+    let index = root
+        .meshes
+        .get(mesh)?
+        .primitives
+        .iter()
+        .filter(|p| is_triangles(p))
+        .find_map(|p| p.material)?;
+    let m = root.materials.get(index.value())?;
+    let pbr = &m.pbr_metallic_roughness;
+    let unit = |x: f32| {
+        if x.is_finite() {
+            x.clamp(0.0, 1.0)
+        } else {
+            1.0
+        }
+    };
+    Some(Material {
+        name: m
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("material {}", index.value())),
+        base_color: pbr.base_color_factor.0.map(unit),
+        metallic: unit(pbr.metallic_factor.0),
+        roughness: unit(pbr.roughness_factor.0),
+        double_sided: m.double_sided,
     })
 }
 

@@ -43,6 +43,37 @@ pub(crate) fn check_size(what: &str, vertices: u64, triangles: u64) -> Result<()
     Ok(())
 }
 
+/// How the skin looks, as glTF's metallic-roughness material gives it:
+/// factors only (a file's textures are not carried).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// The material's name.
+    pub name: String,
+    /// Linear RGBA base colour.
+    pub base_color: [f32; 4],
+    /// Metalness, 0 … 1.
+    pub metallic: f32,
+    /// Roughness, 0 … 1.
+    pub roughness: f32,
+    /// Whether back faces are drawn.
+    pub double_sided: bool,
+}
+
+impl Material {
+    /// The built-in hand's skin: the page's skin colour (sRGB 0.86, 0.60,
+    /// 0.47), not metallic, fairly rough.
+    #[must_use]
+    pub fn skin() -> Material {
+        Material {
+            name: "sweephand skin".into(),
+            base_color: [0.716, 0.319, 0.188, 1.0],
+            metallic: 0.0,
+            roughness: 0.6,
+            double_sided: false,
+        }
+    }
+}
+
 /// A triangle mesh in metres.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {

@@ -106,3 +106,18 @@ test('a skinned export reads back into sweephand, and keeps the input UVs', asyn
   hand.free();
   again.free();
 });
+
+test("hand.material is the file's material, or the built-in skin, and the export carries it", async () => {
+  const webxr = Hand.fromGlb(readFileSync(WEBXR));
+  assert.deepEqual(webxr.material, { name: 'lambert2', baseColor: [0.5, 0.5, 0.5, 1], metallic: 0, roughness: Math.fround(0.5527864098548889), doubleSided: false });
+  const own = Hand.default({ resolution: 1000 });
+  assert.equal(own.material.name, 'sweephand skin');
+  for (const hand of [webxr, own]) {
+    const gltf = await load(hand.toGlb({ skinned: true }));
+    let mesh;
+    gltf.scene.traverse((o) => { if (o.isMesh) mesh = o; });
+    assert.equal(mesh.material.name, hand.material.name);
+    assert.ok(Math.abs(mesh.material.roughness - hand.material.roughness) < 1e-6);
+    hand.free();
+  }
+});
