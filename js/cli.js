@@ -25,6 +25,7 @@ The pose (applied in this order; default: the hand's rest pose):
 Output:
   -o, --out FILE.glb     where to write (required)
   --skinned              also write the skeleton and skin weights
+                         (--skinned=false: not, the default)
   -h, --help             this text
   --version              the package's version
 
@@ -35,8 +36,8 @@ class UsageError extends Error {}
 function parse(argv) {
   const o = { skinned: false };
   const takes = new Set(['--hand', '--side', '--resolution', '--preset', '--state', '--pose', '--out', '-o']);
-  // --name=value is --name value.
-  argv = argv.flatMap((a) => (/^--[a-z]+=/.test(a) ? [a.slice(0, a.indexOf('=')), a.slice(a.indexOf('=') + 1)] : [a]));
+  // --name=value is --name value (a flag's --skinned=false is read below).
+  argv = argv.flatMap((a) => (/^--[a-z]+=/.test(a) && !a.startsWith('--skinned=') ? [a.slice(0, a.indexOf('=')), a.slice(a.indexOf('=') + 1)] : [a]));
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
     if (a === '-h' || a === '--help') return { help: true };
@@ -45,6 +46,14 @@ function parse(argv) {
       throw new UsageError(`${a} is given twice`);
     }
     if (a === '--skinned') { o.skinned = true; continue; }
+    if (a.startsWith('--skinned=')) {
+      const v = a.slice('--skinned='.length).toLowerCase();
+      if (!['true', 'false', 'yes', 'no', '1', '0'].includes(v)) {
+        throw new UsageError(`--skinned takes true or false, not ${JSON.stringify(a.slice('--skinned='.length))}`);
+      }
+      o.skinned = ['true', 'yes', '1'].includes(v);
+      continue;
+    }
     if (!takes.has(a)) throw new UsageError(`unknown argument ${JSON.stringify(a)}`);
     const v = argv[++i];
     if (v === undefined || v.startsWith('--')) throw new UsageError(`${a} needs a value`);

@@ -7,9 +7,13 @@
 // `init(input)` also takes the module's bytes, a URL, a Response, or a
 // compiled WebAssembly.Module (see index.d.ts).
 
-import wasmInit from './sweephand_wasm.js';
+import wasmInit, { Hand, Viewer } from './sweephand_wasm.js';
+import { guardFreed } from './guard.js';
 
 export * from './sweephand_wasm.js';
+
+guardFreed(Hand, 'Hand');
+guardFreed(Viewer, 'Viewer');
 
 /**
  * Loads and instantiates the WebAssembly module. Call it once, and await it,

@@ -8,9 +8,13 @@
 // URL or a path, the module is read from disk with node:fs.
 
 import { readFile } from 'node:fs/promises';
-import wasmInit from './sweephand_wasm.js';
+import wasmInit, { Hand, Viewer } from './sweephand_wasm.js';
+import { guardFreed } from './guard.js';
 
 export * from './sweephand_wasm.js';
+
+guardFreed(Hand, 'Hand');
+guardFreed(Viewer, 'Viewer');
 
 const DEFAULT_WASM = new URL('./sweephand_wasm_bg.wasm', import.meta.url);
 

@@ -5,7 +5,7 @@
 //        --out-dir pkg --out-name sweephand_wasm
 //   2. replaces wasm-pack's pkg/package.json with the package's own
 //      (version from Cargo.toml, one exports map for browsers and Node)
-//   3. copies the entry points from js/ (index.js, node.js, index.d.ts, cli.js: the `sweephand` bin) and
+//   3. copies the entry points from js/ (index.js, node.js, guard.js, index.d.ts, cli.js: the `sweephand` bin) and
 //      the package's README.md
 //   4. removes wasm-pack's pkg/.gitignore, so `npm pack` keeps the files
 //
@@ -19,7 +19,7 @@ import { fileURLToPath } from 'node:url';
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 const PKG = join(ROOT, 'pkg');
 const OUT_NAME = 'sweephand_wasm';
-const ENTRY_FILES = ['index.js', 'node.js', 'index.d.ts', 'cli.js'];
+const ENTRY_FILES = ['index.js', 'node.js', 'guard.js', 'index.d.ts', 'cli.js'];
 const GENERATED_FILES = [`${OUT_NAME}.js`, `${OUT_NAME}.d.ts`, `${OUT_NAME}_bg.wasm`, `${OUT_NAME}_bg.wasm.d.ts`];
 
 /** [package] fields of Cargo.toml that the npm package repeats. */
@@ -54,7 +54,8 @@ export function packageJson(cargo) {
     types: './index.d.ts',
     bin: { sweephand: './cli.js' },
     files: [...ENTRY_FILES, ...GENERATED_FILES, 'README.md'],
-    sideEffects: false,
+    // The entry points patch the generated classes (js/guard.js).
+    sideEffects: ['./index.js', './node.js'],
     engines: { node: '>=18' },
     keywords: ['hand', 'skinning', 'deformation', 'webassembly', 'webgl'],
   };

@@ -125,6 +125,34 @@ extern "C" {
     pub type PalmSurfaceDebugInfo;
 }
 
+/// Checks an options argument: absent, or an object whose keys are all
+/// `keys` (a misspelt key would otherwise be ignored without a word).
+pub(crate) fn check_options(
+    o: &JsValue,
+    call: &str,
+    keys: &[&str],
+    example: &str,
+) -> Result<(), JsError> {
+    if o.is_undefined() || o.is_null() {
+        return Ok(());
+    }
+    if !o.is_object() || js_sys::Array::is_array(o) {
+        return Err(JsError::new(&format!(
+            "{call} takes an options object, e.g. {example}"
+        )));
+    }
+    for key in js_sys::Object::keys(o.unchecked_ref::<js_sys::Object>()).iter() {
+        let k = key.as_string().unwrap_or_default();
+        if !keys.contains(&k.as_str()) {
+            return Err(JsError::new(&format!(
+                "unknown option {k:?} for {call}; the options are {}",
+                keys.join(" and ")
+            )));
+        }
+    }
+    Ok(())
+}
+
 fn number_field(o: &JsValue, name: &str, default: f32) -> Result<f32, JsError> {
     if !o.is_object() {
         return Ok(default);
@@ -153,8 +181,9 @@ fn vec3(a: &[f32], what: &str) -> Result<glam::Vec3, JsError> {
     Ok(glam::Vec3::from_slice(a))
 }
 
-fn handedness(options: Option<TrackerOptions>) -> Result<Option<Side>, JsError> {
+fn handedness(options: Option<TrackerOptions>, call: &str) -> Result<Option<Side>, JsError> {
     let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+    check_options(&o, call, &["handedness"], "{ handedness: 'left' }")?;
     if !o.is_object() {
         return Ok(None);
     }
@@ -220,6 +249,29 @@ fn float_points(v: &JsValue) -> Result<Vec<f32>, JsError> {
     Err(JsError::new(
         "points must be a Float32Array, an array of numbers or an array of {x, y, z}",
     ))
+}
+
+/// An id passed from JS: a whole number in `u32` range (wasm-bindgen would
+/// truncate 1.5 to 1 and wrap −1 to 4294967295). `from` names what
+/// returns such ids.
+fn whole_id(x: f64, what: &str, from: &str) -> Result<u32, JsError> {
+    if x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&x) {
+        return Ok(x as u32);
+    }
+    let shown = if x.is_nan() {
+        "NaN".to_string()
+    } else if x.is_infinite() {
+        if x > 0.0 { "Infinity" } else { "-Infinity" }.to_string()
+    } else {
+        x.to_string()
+    };
+    Err(JsError::new(&format!(
+        "{what} id {shown} is not an id: ids are the whole numbers {from} return"
+    )))
+}
+
+fn object_id(x: f64) -> Result<u32, JsError> {
+    whole_id(x, "object", "addSphere(), addPlane() and addCapsule()")
 }
 
 fn js_err(e: HandError) -> JsError {
@@ -355,23 +407,12 @@ impl JsHand {
         let mut side = Side::Right;
         let mut resolution = default_hand::DEFAULT_RESOLUTION;
         if let Some(o) = &options {
-            let v: &JsValue = o.as_ref();
-            if !v.is_undefined() && !v.is_null() && !v.is_object() {
-                return Err(JsError::new(
-                    "Hand.default takes an options object, e.g. { side: 'left', resolution: 7500 }",
-                ));
-            }
-            if v.is_object() {
-                let obj: &js_sys::Object = v.unchecked_ref();
-                for key in js_sys::Object::keys(obj).iter() {
-                    let k = key.as_string().unwrap_or_default();
-                    if k != "side" && k != "resolution" {
-                        return Err(JsError::new(&format!(
-                            "unknown option {k:?} for Hand.default; the options are side and resolution"
-                        )));
-                    }
-                }
-            }
+            check_options(
+                o.as_ref(),
+                "Hand.default",
+                &["side", "resolution"],
+                "{ side: 'left', resolution: 7500 }",
+            )?;
         }
         if let Some(o) = options.filter(|o| o.is_object()) {
             let s = Reflect::get(&o, &"side".into()).unwrap_or(JsValue::UNDEFINED);
@@ -759,20 +800,23 @@ impl JsHand {
     /// Moves an object: a sphere's centre, a plane's point or a capsule's
     /// midpoint goes to `position` (3 numbers). Throws for an unknown id.
     #[wasm_bindgen(js_name = moveObject)]
-    pub fn move_object(&mut self, id: u32, position: &[f32]) -> Result<(), JsError> {
+    pub fn move_object(&mut self, id: f64, position: &[f32]) -> Result<(), JsError> {
+        let id = object_id(id)?;
         let to = vec3(position, "position")?;
         self.hand_mut().move_object(id, to).map_err(js_err)
     }
 
     /// Removes an object. Throws for an unknown id.
     #[wasm_bindgen(js_name = removeObject)]
-    pub fn remove_object(&mut self, id: u32) -> Result<(), JsError> {
+    pub fn remove_object(&mut self, id: f64) -> Result<(), JsError> {
+        let id = object_id(id)?;
         self.hand_mut().remove_object(id).map_err(js_err)
     }
 
     /// Closes every digit onto an object until it presses on it, as a hand
     /// grasps a ball; the other angles are kept. Call `update()` after.
-    pub fn grasp(&mut self, id: u32) -> Result<(), JsError> {
+    pub fn grasp(&mut self, id: f64) -> Result<(), JsError> {
+        let id = object_id(id)?;
         self.hand_mut().grasp(id).map_err(js_err)
     }
 
@@ -834,7 +878,7 @@ impl JsHand {
         points: JsValue,
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
-        let side = handedness(options)?;
+        let side = handedness(options, "setFromLandmarks")?;
         let points = float_points(&points)?;
         self.hand_mut()
             .set_from_landmarks(&points, side)
@@ -851,7 +895,7 @@ impl JsHand {
         poses: &[f32],
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
-        let side = handedness(options)?;
+        let side = handedness(options, "setFromXRJoints")?;
         self.hand_mut()
             .set_from_xr_joints(poses, side)
             .map_err(js_err)
@@ -865,6 +909,7 @@ impl JsHand {
     #[wasm_bindgen(js_name = toGlb)]
     pub fn to_glb(&self, options: Option<GlbOptions>) -> Result<Vec<u8>, JsError> {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+        check_options(&o, "toGlb", &["skinned"], "{ skinned: true }")?;
         let skinned = if o.is_object() {
             let v = Reflect::get(&o, &"skinned".into()).unwrap_or(JsValue::UNDEFINED);
             if v.is_undefined() {
@@ -917,6 +962,12 @@ impl JsHand {
         options: Option<PalmLineOptions>,
     ) -> Result<u32, JsError> {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+        check_options(
+            &o,
+            "addPalmLine",
+            &["width", "depth"],
+            "{ width: 0.004, depth: 0.002 }",
+        )?;
         let width = number_field(&o, "width", crate::hand::deform::CREASE_WIDTH)?;
         let depth = number_field(&o, "depth", crate::hand::deform::CREASE_DEPTH)?;
         self.hand_mut()
@@ -926,7 +977,8 @@ impl JsHand {
 
     /// Removes a palm line by id. Throws for an unknown id.
     #[wasm_bindgen(js_name = removePalmLine)]
-    pub fn remove_palm_line(&mut self, id: u32) -> Result<(), JsError> {
+    pub fn remove_palm_line(&mut self, id: f64) -> Result<(), JsError> {
+        let id = whole_id(id, "palm line", "addPalmLine() and palmLines()")?;
         self.hand_mut().remove_palm_line(id).map_err(js_err)
     }
 

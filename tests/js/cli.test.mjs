@@ -55,6 +55,7 @@ test('bad arguments give a clear message and exit status 2', () => {
     [['--pose', join(dir, 'bad.json'), '-o', out], /index.mcp.flex must be a finite number/],
     [['--hand', join(dir, 'missing.glb'), '-o', out], /missing.glb/],
     [['--preset', 'fist', '--preset', 'ok', '-o', out], /--preset is given twice/],
+    [['--skinned=maybe', '-o', out], /--skinned takes true or false, not "maybe"/],
   ]) {
     const r = run(...args);
     assert.equal(r.status, 2, `${args.join(' ')}: status ${r.status}, ${r.stderr}`);
@@ -86,4 +87,15 @@ test('poses by preset, state string and JSON file, and writes valid glb files', 
   assert.ok(posed.vertexCount > 1000);
   donor.free();
   posed.free();
+});
+
+test('--skinned=false writes no skin, --skinned=true one', () => {
+  for (const [flag, skinned] of [['--skinned=false', false], ['--skinned=no', false], ['--skinned=true', true], ['--skinned', true]]) {
+    const out = join(dir, `flag-${flag.replace(/\W/g, '')}.glb`);
+    const r = run('--preset', 'fist', flag, '-o', out);
+    assert.equal(r.status, 0, `${flag}: ${r.stderr}`);
+    const glb = readFileSync(out);
+    const json = JSON.parse(glb.subarray(20, 20 + glb.readUInt32LE(12)).toString());
+    assert.equal('skins' in json, skinned, flag);
+  }
 });

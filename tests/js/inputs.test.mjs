@@ -77,3 +77,45 @@ test('a skinned export of every preset reads back as a hand', () => {
   }
   h.free();
 });
+
+test('a second free() does nothing, and a freed Hand says so when used', () => {
+  const h = Hand.default({ resolution: 1000 });
+  h.free();
+  h.free();
+  h[Symbol.dispose]?.();
+  for (const call of [() => h.update(), () => h.setAngle('index.mcp.flex', 0.3), () => h.vertexCount, () => h.positions()]) {
+    assert.throws(call, (e) => e instanceof Error && /this Hand was freed/.test(e.message));
+  }
+  // The module is unharmed.
+  const g = Hand.default({ resolution: 1000 });
+  g.update();
+  assert.ok(g.positions().every(Number.isFinite));
+  g.free();
+});
+
+test('ids must be the whole numbers the API returned', () => {
+  const h = Hand.default({ resolution: 1000 });
+  const ball = h.addSphere([0, 0.06, 0.05], 0.03);
+  const line = h.addPalmLine([0.2, 0.3, 0.8, 0.5]);
+  for (const bad of [ball + 0.5, -1, NaN, Infinity, 2 ** 32]) {
+    assert.throws(() => h.moveObject(bad, [0, 0, 0]), new RegExp(`object id ${String(bad).replace('+', '\\+')} is not an id`));
+    assert.throws(() => h.grasp(bad), /is not an id/);
+    assert.throws(() => h.removeObject(bad), /is not an id/);
+    assert.throws(() => h.removePalmLine(bad), /palm line id .* is not an id/);
+  }
+  h.moveObject(ball, [0, 0.07, 0.05]);
+  h.removePalmLine(line);
+  h.removeObject(ball);
+  h.free();
+});
+
+test('misspelt option keys are errors, not ignored', () => {
+  const h = Hand.default({ resolution: 1000 });
+  const lines = h.palmLines().length;
+  assert.throws(() => h.addPalmLine([0.2, 0.3, 0.8, 0.5], { widht: 0.004 }), /unknown option "widht" for addPalmLine; the options are width and depth/);
+  assert.throws(() => h.toGlb({ skined: true }), /unknown option "skined" for toGlb/);
+  assert.throws(() => h.toGlb([true]), /toGlb takes an options object/);
+  assert.throws(() => h.setFromLandmarks(new Float32Array(63), { handednes: 'left' }), /unknown option "handednes" for setFromLandmarks/);
+  assert.equal(h.palmLines().length, lines, 'the refused line was added');
+  h.free();
+});

@@ -82,7 +82,8 @@ describe('package.json', () => {
     assert.equal(pkg.name, 'sweephand');
     assert.equal(pkg.version, version);
     assert.equal(pkg.type, 'module');
-    assert.equal(pkg.sideEffects, false);
+    // The entry points patch the generated classes (js/guard.js), so they are kept.
+    assert.deepEqual(pkg.sideEffects, ['./index.js', './node.js']);
   });
 
   test('exports map resolves for types, node and browsers, and lists only shipped files', () => {
