@@ -1,7 +1,9 @@
-// Freed objects. The generated bindings throw "null pointer passed to rust"
-// for any use of a freed Hand or Viewer, a second free() included. Here a
-// second free() does nothing (as closing twice does), and any other use
-// says which object was freed.
+// Freed objects and borrowed methods. The generated bindings throw "null
+// pointer passed to rust" for any use of a freed Hand or Viewer, a second
+// free() included, and run a method called on an object of the other class
+// on that object's memory. Here a second free() does nothing (as closing
+// twice does), any other use of a freed object says it was freed, and a
+// method called on anything but its own class's objects is a TypeError.
 
 const GUARDED = Symbol('sweephand.guarded');
 
@@ -12,11 +14,15 @@ export function guardFreed(cls, name) {
   proto[GUARDED] = true;
   const free = proto.free;
   proto.free = function free_() {
-    if (this.__wbg_ptr !== 0) free.call(this);
+    if (this instanceof cls && this.__wbg_ptr) free.call(this);
   };
   if (Symbol.dispose) proto[Symbol.dispose] = proto.free;
+  // A method called on something else (`Viewer.prototype.undo.call(hand)`)
+  // would read that object's memory as this class's.
   const live = (f) =>
     function guarded() {
+      if (!(this instanceof cls)) throw new TypeError(`not a ${name}: a ${name} method was called on ${this === null || typeof this !== 'object' ? String(this) : (this.constructor?.name ?? 'an object')}`);
+      if (this.__wbg_ptr === undefined) throw new TypeError(`not a ${name} made by sweephand (Object.create does not make one)`);
       if (this.__wbg_ptr === 0) throw new Error(`this ${name} was freed (free() was called on it); make a new one`);
       return f.apply(this, arguments);
     };

@@ -386,6 +386,17 @@ fn bad_state_strings_are_refused_and_change_nothing() {
         &["version 9", "versions 1 to"],
         raw_state::encode_raw(&future),
     );
+    let mut sixteen = vec![1u8, 1];
+    sixteen.extend([0x80u8; 36]);
+    sixteen.push(16);
+    for _ in 0..16 {
+        sixteen.extend([100, 100, 0, 2, 0x10, 0x01, 0x00, 0x80, 0x08, 0x00]);
+    }
+    string_row(
+        "sixteen palm lines",
+        &["16 palm lines", "at most 15"],
+        raw_state::encode_raw(&sixteen),
+    );
     let mut flipped = good.clone().into_bytes();
     flipped[10] = if flipped[10] == b'A' { b'B' } else { b'A' };
     string_row(

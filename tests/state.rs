@@ -205,3 +205,36 @@ fn bad_strings_are_refused_with_a_reason_and_change_nothing() {
     let e = state::decode(&encode_raw(&body)).unwrap_err().to_string();
     assert!(e.contains("a line needs 2"), "{e}");
 }
+
+#[test]
+fn the_fullest_palm_encodes_within_the_limit_and_decodes() {
+    use sweephand::hand::palm::{MAX_LINES, MAX_LINE_POINTS};
+    let mut h = Hand::default_hand(Side::Right, 1000).unwrap();
+    h.clear_palm_lines();
+    // Wiggly strokes far longer than a palm: each keeps MAX_LINE_POINTS.
+    for k in 0..MAX_LINES {
+        let uv: Vec<f32> = (0..400)
+            .flat_map(|i| {
+                let t = i as f32 / 399.0;
+                [t, 0.5 + 0.45 * (t * 60.0 + k as f32).sin()]
+            })
+            .collect();
+        h.add_palm_line(&uv, 0.004, 0.002).unwrap();
+    }
+    assert!(h
+        .palm_lines()
+        .iter()
+        .all(|l| l.points.len() == MAX_LINE_POINTS));
+    let s = h.encode_state();
+    assert!(s.len() <= MAX_CHARS, "{} characters", s.len());
+    let mut back = Hand::default_hand(Side::Right, 1000).unwrap();
+    back.decode_state(&format!("#{s}")).unwrap();
+    assert_eq!(back.encode_state(), s);
+    // One more line is refused, and the palm is as it was.
+    let before = h.encode_state();
+    let e = h
+        .add_palm_line(&[0.2, 0.2, 0.8, 0.8], 0.004, 0.002)
+        .unwrap_err();
+    assert!(e.to_string().contains("at most 15 lines"), "{e}");
+    assert_eq!(h.encode_state(), before);
+}

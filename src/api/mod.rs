@@ -15,7 +15,11 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 use crate::hand::collide::Shape;
+
+pub(crate) mod args;
 use crate::hand::{default_hand, Hand, HandError, Side};
+pub(crate) use args::string_arg;
+use args::{check_options, get, number_field, numbers, object_id, show, type_name, vec3, whole_id};
 
 /// Numbers per contact in `Hand.contacts()`.
 const CONTACT_STRIDE: usize = 9;
@@ -125,60 +129,9 @@ extern "C" {
     pub type PalmSurfaceDebugInfo;
 }
 
-/// Checks an options argument: absent, or an object whose keys are all
-/// `keys` (a misspelt key would otherwise be ignored without a word).
-pub(crate) fn check_options(
-    o: &JsValue,
-    call: &str,
-    keys: &[&str],
-    example: &str,
-) -> Result<(), JsError> {
-    if o.is_undefined() || o.is_null() {
-        return Ok(());
-    }
-    if !o.is_object() || js_sys::Array::is_array(o) {
-        return Err(JsError::new(&format!(
-            "{call} takes an options object, e.g. {example}"
-        )));
-    }
-    for key in js_sys::Object::keys(o.unchecked_ref::<js_sys::Object>()).iter() {
-        let k = key.as_string().unwrap_or_default();
-        if !keys.contains(&k.as_str()) {
-            return Err(JsError::new(&format!(
-                "unknown option {k:?} for {call}; the options are {}",
-                keys.join(" and ")
-            )));
-        }
-    }
-    Ok(())
-}
-
-fn number_field(o: &JsValue, name: &str, default: f32) -> Result<f32, JsError> {
-    if !o.is_object() {
-        return Ok(default);
-    }
-    let v = Reflect::get(o, &name.into()).unwrap_or(JsValue::UNDEFINED);
-    if v.is_undefined() {
-        return Ok(default);
-    }
-    v.as_f64()
-        .map(|x| x as f32)
-        .ok_or_else(|| JsError::new(&format!("{name} must be a number")))
-}
-
 fn set(o: &js_sys::Object, key: &str, value: &JsValue) {
     // Setting a property on a fresh plain object cannot fail.
     let _ = Reflect::set(o, &key.into(), value);
-}
-
-fn vec3(a: &[f32], what: &str) -> Result<glam::Vec3, JsError> {
-    if a.len() != 3 {
-        return Err(JsError::new(&format!(
-            "{what} must have 3 numbers, not {}",
-            a.len()
-        )));
-    }
-    Ok(glam::Vec3::from_slice(a))
 }
 
 fn handedness(options: Option<TrackerOptions>, call: &str) -> Result<Option<Side>, JsError> {
@@ -187,91 +140,26 @@ fn handedness(options: Option<TrackerOptions>, call: &str) -> Result<Option<Side
     if !o.is_object() {
         return Ok(None);
     }
-    let v = Reflect::get(&o, &"handedness".into()).unwrap_or(JsValue::UNDEFINED);
+    let v = get(
+        &o,
+        &"handedness".into(),
+        &format!("{call}'s option handedness"),
+    )?;
     if v.is_undefined() {
         return Ok(None);
     }
-    let s = v
-        .as_string()
-        .ok_or_else(|| JsError::new("handedness must be 'left' or 'right'"))?;
-    Side::parse(&s.to_lowercase())
-        .map(Some)
-        .ok_or_else(|| JsError::new(&format!("handedness {s:?} is neither 'left' nor 'right'")))
-}
-
-/// A string argument, or an error naming what was given instead (a
-/// non-string passed where wasm-bindgen expects `&str` would trap).
-pub(crate) fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {
-    v.as_string().ok_or_else(|| {
-        let got = if v.is_undefined() {
-            "undefined".to_string()
-        } else if v.is_null() {
-            "null".to_string()
-        } else {
-            v.js_typeof().as_string().unwrap_or_default()
-        };
-        JsError::new(&format!("{what} must be a string, not {got}"))
+    let s = v.as_string().ok_or_else(|| {
+        JsError::new(&format!(
+            "handedness must be 'left' or 'right', not {}",
+            type_name(&v)
+        ))
+    })?;
+    Side::parse(&s.to_lowercase()).map(Some).ok_or_else(|| {
+        JsError::new(&format!(
+            "handedness {:?} is neither 'left' nor 'right'",
+            args::clip(&s)
+        ))
     })
-}
-
-/// Points as flat numbers: a typed array or array of numbers as it is, or
-/// an array of `{x, y, z}` objects (MediaPipe's landmarks) or of `[x, y, z]`.
-fn float_points(v: &JsValue) -> Result<Vec<f32>, JsError> {
-    if js_sys::Array::is_array(v) {
-        let a: &js_sys::Array = v.unchecked_ref();
-        let first = a.get(0);
-        if first.is_object() {
-            let mut out = Vec::with_capacity(3 * a.length() as usize);
-            for (i, p) in a.iter().enumerate() {
-                for key in ["x", "y", "z"] {
-                    let c = if js_sys::Array::is_array(&p) {
-                        js_sys::Reflect::get_u32(
-                            &p,
-                            ["x", "y", "z"].iter().position(|k| *k == key).unwrap_or(0) as u32,
-                        )
-                    } else {
-                        Reflect::get(&p, &key.into())
-                    }
-                    .unwrap_or(JsValue::UNDEFINED);
-                    out.push(
-                        c.as_f64().ok_or_else(|| {
-                            JsError::new(&format!("point {i} has no number {key}"))
-                        })? as f32,
-                    );
-                }
-            }
-            return Ok(out);
-        }
-    }
-    if js_sys::Array::is_array(v) || js_sys::ArrayBuffer::is_view(v) {
-        return Ok(Float32Array::new(v).to_vec());
-    }
-    Err(JsError::new(
-        "points must be a Float32Array, an array of numbers or an array of {x, y, z}",
-    ))
-}
-
-/// An id passed from JS: a whole number in `u32` range (wasm-bindgen would
-/// truncate 1.5 to 1 and wrap −1 to 4294967295). `from` names what
-/// returns such ids.
-fn whole_id(x: f64, what: &str, from: &str) -> Result<u32, JsError> {
-    if x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&x) {
-        return Ok(x as u32);
-    }
-    let shown = if x.is_nan() {
-        "NaN".to_string()
-    } else if x.is_infinite() {
-        if x > 0.0 { "Infinity" } else { "-Infinity" }.to_string()
-    } else {
-        x.to_string()
-    };
-    Err(JsError::new(&format!(
-        "{what} id {shown} is not an id: ids are the whole numbers {from} return"
-    )))
-}
-
-fn object_id(x: f64) -> Result<u32, JsError> {
-    whole_id(x, "object", "addSphere(), addPlane() and addCapsule()")
 }
 
 fn js_err(e: HandError) -> JsError {
@@ -415,23 +303,27 @@ impl JsHand {
             )?;
         }
         if let Some(o) = options.filter(|o| o.is_object()) {
-            let s = Reflect::get(&o, &"side".into()).unwrap_or(JsValue::UNDEFINED);
+            let s = get(&o, &"side".into(), "Hand.default's option side")?;
             if !s.is_undefined() {
                 let name = s
                     .as_string()
                     .ok_or_else(|| JsError::new("side must be 'left' or 'right'"))?;
                 side = Side::parse(&name).ok_or_else(|| {
-                    JsError::new(&format!("side must be 'left' or 'right', not {name:?}"))
+                    JsError::new(&format!(
+                        "side must be 'left' or 'right', not {:?}",
+                        args::clip(&name)
+                    ))
                 })?;
             }
-            let r = Reflect::get(&o, &"resolution".into()).unwrap_or(JsValue::UNDEFINED);
+            let r = get(&o, &"resolution".into(), "Hand.default's option resolution")?;
             if !r.is_undefined() {
                 let v = r
                     .as_f64()
                     .ok_or_else(|| JsError::new("resolution must be a number of vertices"))?;
                 if !v.is_finite() || v < 0.0 || v > u32::MAX as f64 {
                     return Err(JsError::new(&format!(
-                        "resolution {v} is not a vertex count"
+                        "resolution {} is not a vertex count",
+                        show(v)
                     )));
                 }
                 resolution = v.round() as u32;
@@ -451,29 +343,9 @@ impl JsHand {
     ) -> Result<JsHand, JsError> {
         let data = if bytes.is_instance_of::<js_sys::ArrayBuffer>()
             || js_sys::ArrayBuffer::is_view(&bytes)
-            || js_sys::Array::is_array(&bytes)
+            || args::is_array(&bytes)?
         {
-            if let Some(view) = bytes.dyn_ref::<js_sys::DataView>() {
-                js_sys::Uint8Array::new_with_byte_offset_and_length(
-                    &view.buffer(),
-                    view.byte_offset() as u32,
-                    view.byte_length() as u32,
-                )
-                .to_vec()
-            } else if js_sys::ArrayBuffer::is_view(&bytes)
-                && !bytes.is_instance_of::<js_sys::Uint8Array>()
-            {
-                let v: js_sys::Uint8Array = bytes.clone().unchecked_into();
-                // Any other typed array: its bytes.
-                js_sys::Uint8Array::new_with_byte_offset_and_length(
-                    &v.buffer(),
-                    v.byte_offset(),
-                    v.byte_length(),
-                )
-                .to_vec()
-            } else {
-                js_sys::Uint8Array::new(&bytes).to_vec()
-            }
+            args::bytes(&bytes, "the file's bytes")?
         } else if bytes.is_string() {
             return Err(JsError::new(
                 "fromGlb takes the file's bytes (a Uint8Array or ArrayBuffer), not a path or URL: read or fetch the file first",
@@ -563,14 +435,17 @@ impl JsHand {
         let name = &string_arg(&name, "the DOF name")?;
         if !radians.is_finite() {
             return Err(JsError::new(&format!(
-                "not a finite number: angle {radians} for {name}"
+                "not a finite number: angle {} for {name}",
+                show(radians)
             )));
         }
         let before = self.hand().angle(name).map_err(js_err)?;
         let set = self
             .shared
             .get_mut_quiet()
-            .set_angle(name, radians as f32)
+            // Saturated first: a finite f64 beyond f32's range (1e39) is
+            // still a number to clamp, not infinity.
+            .set_angle(name, radians.clamp(-1e9, 1e9) as f32)
             .map_err(js_err)?;
         // Setting what is already there changes nothing: no redraw, no
         // onChange (a viewer's onChange that writes a slider's value back
@@ -635,6 +510,8 @@ impl JsHand {
         value: JsValue,
     ) -> Result<(), JsError> {
         let name = &string_arg(&name, "the option name")?;
+        // An unknown name is the first thing to say.
+        self.hand().option(name).map_err(js_err)?;
         let v = if let Some(b) = value.as_bool() {
             if b {
                 1.0
@@ -643,7 +520,10 @@ impl JsHand {
             }
         } else {
             value.as_f64().ok_or_else(|| {
-                JsError::new(&format!("option {name} needs a boolean or a number"))
+                JsError::new(&format!(
+                    "option {name} needs a boolean or a number, not {}",
+                    type_name(&value)
+                ))
             })? as f32
         };
         self.hand_mut().set_option(name, v).map_err(js_err)
@@ -770,8 +650,12 @@ impl JsHand {
     /// Adds a ball (centre: 3 numbers, radius in metres, (0, 100]) the hand
     /// can touch and hold; returns its id. Throws for NaN or a bad radius.
     #[wasm_bindgen(js_name = addSphere)]
-    pub fn add_sphere(&mut self, center: &[f32], radius: f32) -> Result<u32, JsError> {
-        let center = vec3(center, "center")?;
+    pub fn add_sphere(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] center: JsValue,
+        radius: f32,
+    ) -> Result<u32, JsError> {
+        let center = vec3(&center, "center")?;
         self.hand_mut()
             .add_object(Shape::Sphere { center, radius })
             .map_err(js_err)
@@ -780,8 +664,12 @@ impl JsHand {
     /// Adds a plane (a table: solid on the side opposite its normal), given
     /// a point on it and its normal (3 numbers each); returns its id.
     #[wasm_bindgen(js_name = addPlane)]
-    pub fn add_plane(&mut self, point: &[f32], normal: &[f32]) -> Result<u32, JsError> {
-        let (point, normal) = (vec3(point, "point")?, vec3(normal, "normal")?);
+    pub fn add_plane(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] point: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] normal: JsValue,
+    ) -> Result<u32, JsError> {
+        let (point, normal) = (vec3(&point, "point")?, vec3(&normal, "normal")?);
         self.hand_mut()
             .add_object(Shape::Plane { point, normal })
             .map_err(js_err)
@@ -790,8 +678,13 @@ impl JsHand {
     /// Adds a capsule (a handle, a stick): the segment from `a` to `b`
     /// swept by a sphere of `radius`; returns its id.
     #[wasm_bindgen(js_name = addCapsule)]
-    pub fn add_capsule(&mut self, a: &[f32], b: &[f32], radius: f32) -> Result<u32, JsError> {
-        let (a, b) = (vec3(a, "a")?, vec3(b, "b")?);
+    pub fn add_capsule(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] a: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] b: JsValue,
+        radius: f32,
+    ) -> Result<u32, JsError> {
+        let (a, b) = (vec3(&a, "a")?, vec3(&b, "b")?);
         self.hand_mut()
             .add_object(Shape::Capsule { a, b, radius })
             .map_err(js_err)
@@ -800,9 +693,13 @@ impl JsHand {
     /// Moves an object: a sphere's centre, a plane's point or a capsule's
     /// midpoint goes to `position` (3 numbers). Throws for an unknown id.
     #[wasm_bindgen(js_name = moveObject)]
-    pub fn move_object(&mut self, id: f64, position: &[f32]) -> Result<(), JsError> {
+    pub fn move_object(
+        &mut self,
+        id: f64,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] position: JsValue,
+    ) -> Result<(), JsError> {
         let id = object_id(id)?;
-        let to = vec3(position, "position")?;
+        let to = vec3(&position, "position")?;
         self.hand_mut().move_object(id, to).map_err(js_err)
     }
 
@@ -879,7 +776,7 @@ impl JsHand {
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
         let side = handedness(options, "setFromLandmarks")?;
-        let points = float_points(&points)?;
+        let points = args::points(&points, "points", 3)?;
         self.hand_mut()
             .set_from_landmarks(&points, side)
             .map_err(js_err)
@@ -892,12 +789,13 @@ impl JsHand {
     #[wasm_bindgen(js_name = setFromXRJoints)]
     pub fn set_from_xr_joints(
         &mut self,
-        poses: &[f32],
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] poses: JsValue,
         options: Option<TrackerOptions>,
     ) -> Result<(), JsError> {
         let side = handedness(options, "setFromXRJoints")?;
+        let poses = numbers(&poses, "poses")?;
         self.hand_mut()
-            .set_from_xr_joints(poses, side)
+            .set_from_xr_joints(&poses, side)
             .map_err(js_err)
     }
 
@@ -911,7 +809,7 @@ impl JsHand {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         check_options(&o, "toGlb", &["skinned"], "{ skinned: true }")?;
         let skinned = if o.is_object() {
-            let v = Reflect::get(&o, &"skinned".into()).unwrap_or(JsValue::UNDEFINED);
+            let v = get(&o, &"skinned".into(), "toGlb's option skinned")?;
             if v.is_undefined() {
                 false
             } else {
@@ -958,7 +856,8 @@ impl JsHand {
     #[wasm_bindgen(js_name = addPalmLine)]
     pub fn add_palm_line(
         &mut self,
-        uv: &[f32],
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number> | [number, number][]")]
+        uv: JsValue,
         options: Option<PalmLineOptions>,
     ) -> Result<u32, JsError> {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
@@ -968,10 +867,21 @@ impl JsHand {
             &["width", "depth"],
             "{ width: 0.004, depth: 0.002 }",
         )?;
-        let width = number_field(&o, "width", crate::hand::deform::CREASE_WIDTH)?;
-        let depth = number_field(&o, "depth", crate::hand::deform::CREASE_DEPTH)?;
+        let width = number_field(
+            &o,
+            "width",
+            "addPalmLine",
+            crate::hand::deform::CREASE_WIDTH,
+        )?;
+        let depth = number_field(
+            &o,
+            "depth",
+            "addPalmLine",
+            crate::hand::deform::CREASE_DEPTH,
+        )?;
+        let uv = args::points(&uv, "uv", 2)?;
         self.hand_mut()
-            .add_palm_line(uv, width, depth)
+            .add_palm_line(&uv, width, depth)
             .map_err(js_err)
     }
 
@@ -1012,10 +922,18 @@ impl JsHand {
     #[wasm_bindgen(js_name = pickPalm)]
     pub fn pick_palm(
         &self,
-        origin: &[f32],
-        direction: &[f32],
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] origin: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ArrayLike<number>")] direction: JsValue,
     ) -> Result<Option<Float32Array>, JsError> {
-        let (o, d) = (vec3(origin, "origin")?, vec3(direction, "direction")?);
+        let (o, d) = (vec3(&origin, "origin")?, vec3(&direction, "direction")?);
+        // Only the direction's way counts, not its length (scaled first, so
+        // that [0, 0, -1e30] does not overflow to a zero direction).
+        let d = (d / d.abs().max_element()).normalize_or_zero();
+        if !o.is_finite() || d == glam::Vec3::ZERO {
+            return Err(JsError::new(
+                "pickPalm needs a finite origin and a finite, non-zero direction",
+            ));
+        }
         Ok(self
             .hand()
             .pick_palm(o, d)

@@ -635,6 +635,13 @@ impl Hand {
     /// hand is left as it was. Takes effect at the next update.
     pub fn decode_state(&mut self, s: &str) -> Result<(), HandError> {
         let state = super::state::decode(s)?;
+        let lines = state.lines.len() + if state.creases { 3 } else { 0 };
+        if lines > palm::MAX_LINES {
+            return Err(HandError::InvalidArgument(format!(
+                "the state string has {lines} palm lines; a palm holds at most {}",
+                palm::MAX_LINES
+            )));
+        }
         self.set_angles(&state.pose)?;
         self.palm.clear_lines();
         self.creases.clear();

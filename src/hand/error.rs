@@ -49,7 +49,10 @@ impl fmt::Display for HandError {
             }
             HandError::NotAHand(m) => write!(f, "the mesh is not a hand: {m}"),
             HandError::UnknownName { kind, name, hint } => {
-                write!(f, "unknown {kind} name {name:?}; {hint}")
+                // A name can be anything a caller passed: a long one is cut.
+                let shown: String = name.chars().take(60).collect();
+                let more = if name.chars().count() > 60 { "…" } else { "" };
+                write!(f, "unknown {kind} name {shown:?}{more}; {hint}")
             }
             HandError::NotFinite(m) => write!(f, "not a finite number: {m}"),
             HandError::InvalidArgument(m) => write!(f, "invalid argument: {m}"),

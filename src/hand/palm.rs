@@ -90,6 +90,13 @@ pub const MAX_LINE_WIDTH: f32 = 0.01;
 pub const MAX_LINE_DEPTH: f32 = 0.005;
 /// Spacing (in `(u, v)`) a stroke is resampled to.
 const STROKE_STEP: f32 = 0.01;
+/// The most points a line keeps: a stroke longer than
+/// `MAX_LINE_POINTS × STROKE_STEP` (2.5 palm widths; a wiggly one) is
+/// resampled more coarsely.
+pub const MAX_LINE_POINTS: usize = 256;
+/// The most palm lines a hand holds (its default creases included), so that
+/// every state string [`super::state::encode`] writes fits its limit.
+pub const MAX_LINES: usize = 15;
 
 /// A point on the skin: a triangle's corners and barycentric weights.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -588,7 +595,7 @@ impl Palm {
     /// clipped into it), `width` the valley's half-width and `depth` its
     /// maximum depth, in metres. Returns its id.
     pub fn add_line(&mut self, uv: &[Vec2], width: f32, depth: f32) -> Result<u32, HandError> {
-        Self::check_line(uv, width, depth)?;
+        self.check_line(uv, width, depth)?;
         Ok(self.push_line(resample(uv), width, depth))
     }
 
@@ -601,15 +608,25 @@ impl Palm {
         width: f32,
         depth: f32,
     ) -> Result<u32, HandError> {
-        Self::check_line(points, width, depth)?;
-        let points = points
-            .iter()
-            .map(|p| p.clamp(Vec2::ZERO, Vec2::ONE))
-            .collect();
+        self.check_line(points, width, depth)?;
+        // Longer lines (from a string an older build wrote) are resampled.
+        let points = if points.len() > MAX_LINE_POINTS {
+            resample(points)
+        } else {
+            points
+                .iter()
+                .map(|p| p.clamp(Vec2::ZERO, Vec2::ONE))
+                .collect()
+        };
         Ok(self.push_line(points, width, depth))
     }
 
-    fn check_line(uv: &[Vec2], width: f32, depth: f32) -> Result<(), HandError> {
+    fn check_line(&self, uv: &[Vec2], width: f32, depth: f32) -> Result<(), HandError> {
+        if self.lines.len() >= MAX_LINES {
+            return Err(HandError::InvalidArgument(format!(
+                "the palm holds at most {MAX_LINES} lines (its creases included); remove one first"
+            )));
+        }
         if uv.len() < 2 {
             return Err(HandError::InvalidArgument(format!(
                 "a palm line needs at least 2 points, got {}",
@@ -715,7 +732,7 @@ fn resample(uv: &[Vec2]) -> Vec<Vec2> {
     if length < 1e-6 {
         return vec![pts[0], pts[0]];
     }
-    let n = ((length / STROKE_STEP).ceil() as usize).max(1);
+    let n = ((length / STROKE_STEP).ceil() as usize).clamp(1, MAX_LINE_POINTS - 1);
     let mut out = Vec::with_capacity(n + 1);
     let mut seg = 0;
     let mut walked = 0.0;

@@ -249,13 +249,14 @@ pub fn encode(state: &State) -> String {
 
 /// Decodes a state string; every problem is an error naming it.
 pub fn decode(s: &str) -> Result<State, HandError> {
+    // A URL fragment's `#` and surrounding blanks do not count.
+    let s = s.trim().trim_start_matches('#');
     let chars = s.chars().count();
     if chars > MAX_CHARS {
         return Err(HandError::InvalidArgument(format!(
             "the state string is {chars} characters long; the limit is {MAX_CHARS}"
         )));
     }
-    let s = s.trim().trim_start_matches('#');
     if s.is_empty() {
         return Err(HandError::InvalidArgument(
             "the state string is empty".into(),

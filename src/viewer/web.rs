@@ -639,8 +639,11 @@ impl State {
                         crate::hand::deform::CREASE_WIDTH,
                         crate::hand::deform::CREASE_DEPTH,
                     );
-                    if added.is_ok() {
-                        self.record(None);
+                    match added {
+                        Ok(_) => self.record(None),
+                        // A full palm (15 lines): say so, as a drawn stroke
+                        // that does nothing would puzzle.
+                        Err(e) => web_sys::console::warn_1(&format!("sweephand: {e}").into()),
                     }
                 } else if commit && !moved {
                     let near = pose::line_near(&self.hand(), self.stroke[0], ERASE_REACH);
@@ -702,33 +705,31 @@ impl Drop for Viewer {
 }
 
 fn overlay_names_of(options: &JsValue) -> Result<Option<Vec<String>>, JsValue> {
+    use crate::api::args;
+    args::check_options(
+        options,
+        "Viewer",
+        &["overlays"],
+        "{ overlays: ['handles'] }",
+    )?;
     if options.is_undefined() || options.is_null() {
         return Ok(None);
     }
-    if !options.is_object() {
-        return Err(js_error(
-            "Viewer options must be an object, e.g. { overlays: ['handles'] }",
-        ));
-    }
-    for key in js_sys::Object::keys(options.unchecked_ref::<js_sys::Object>()).iter() {
-        let k = key.as_string().unwrap_or_default();
-        if k != "overlays" {
-            return Err(js_error(&format!(
-                "unknown option {k:?} for Viewer; the options are: overlays"
-            )));
-        }
-    }
-    let v = js_sys::Reflect::get(options, &"overlays".into())?;
+    let v = args::get(options, &"overlays".into(), "Viewer's option overlays")?;
     if v.is_undefined() {
         return Ok(None);
     }
-    if !js_sys::Array::is_array(&v) {
+    if !args::is_array(&v)? {
         return Err(js_error("overlays must be an array of overlay names"));
     }
+    let n = args::get(&v, &"length".into(), "overlays.length")?
+        .as_f64()
+        .unwrap_or(0.0) as u32;
     let mut out = Vec::new();
-    for n in js_sys::Array::from(&v).iter() {
+    for i in 0..n.min(1024) {
         out.push(
-            n.as_string()
+            args::get(&v, &i.into(), "overlays")?
+                .as_string()
                 .ok_or_else(|| js_error("overlay names must be strings"))?,
         );
     }
@@ -1134,7 +1135,8 @@ impl Viewer {
             let v = s
                 .shared
                 .get_mut()
-                .set_angle(name, radians as f32)
+                // Saturated first, as `Hand.setAngle` does: 1e39 clamps.
+                .set_angle(name, radians.clamp(-1e9, 1e9) as f32)
                 .unwrap_or(0.0);
             s.record(Some(i));
             Ok(v)
