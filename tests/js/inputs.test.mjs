@@ -61,7 +61,7 @@ test("setFromLandmarks takes MediaPipe's own {x, y, z} objects", () => {
   const dst = Hand.default({ resolution: 1000 });
   dst.setFromLandmarks(objects);
   for (const d of src.dofNames()) assert.ok(Math.abs(src.angle(d) - dst.angle(d)) < 0.05, d);
-  assert.throws(() => dst.setFromLandmarks([{ x: 1 }]), /point 0 has no number y/);
+  assert.throws(() => dst.setFromLandmarks([{ x: 1 }]), /points\[0\].y is not a number/);
   src.free();
   dst.free();
 });
