@@ -134,12 +134,13 @@ fn contacts_objects_and_options_inside_wasm() {
     for bad in [-1.0, 1.5, 6.0, f64::NAN] {
         assert!(JsHand::part_name(bad).is_err(), "{bad}");
     }
-    let e = message(h.add_sphere(&[f32::NAN, 0.0, 0.0], 0.03).unwrap_err());
+    let v3 = |a: [f32; 3]| JsValue::from(js_sys::Float32Array::from(&a[..]));
+    let e = message(h.add_sphere(v3([f32::NAN, 0.0, 0.0]), 0.03).unwrap_err());
     assert!(e.contains("not a finite number"), "{e}");
-    let id = h.add_sphere(&[0.0, 0.0, 0.0], 0.03).unwrap();
-    h.move_object(id, &[1.0, 1.0, 1.0]).unwrap();
-    h.remove_object(id).unwrap();
-    let e = message(h.remove_object(id).unwrap_err());
+    let id = h.add_sphere(v3([0.0, 0.0, 0.0]), 0.03).unwrap();
+    h.move_object(f64::from(id), v3([1.0, 1.0, 1.0])).unwrap();
+    h.remove_object(f64::from(id)).unwrap();
+    let e = message(h.remove_object(f64::from(id)).unwrap_err());
     assert!(e.contains(&format!("no object has id {id}")), "{e}");
     h.set_option("resolveCollisions".into(), JsValue::FALSE)
         .unwrap();
