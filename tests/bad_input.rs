@@ -619,6 +619,13 @@ fn degenerate_triangles_are_posed_without_nan() {
     refused("only degenerate triangles", &b.build(), &["not a hand"]);
 }
 
+fn largest_difference(a: &[f32], b: &[f32]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max)
+}
+
 #[test]
 fn duplicate_triangles_change_nothing() {
     // Every triangle twice (a file that repeats its faces): the same hand.
@@ -634,19 +641,9 @@ fn duplicate_triangles_change_nothing() {
         d.set_preset(p).unwrap();
         a.update();
         d.update();
-        let far = a
-            .positions()
-            .iter()
-            .zip(d.positions())
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0f32, f32::max);
+        let far = largest_difference(a.positions(), d.positions());
         assert!(far < 1e-5, "{p}: positions differ by {far}");
-        let turn = a
-            .normals()
-            .iter()
-            .zip(d.normals())
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0f32, f32::max);
+        let turn = largest_difference(a.normals(), d.normals());
         assert!(turn < 1e-4, "{p}: normals differ by {turn}");
     }
 }

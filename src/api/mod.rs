@@ -15,9 +15,9 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 use crate::hand::collide::Shape;
+use crate::hand::{default_hand, Hand, HandError, Side};
 
 pub(crate) mod args;
-use crate::hand::{default_hand, Hand, HandError, Side};
 pub(crate) use args::string_arg;
 use args::{check_options, get, number_field, numbers, object_id, show, type_name, vec3, whole_id};
 
