@@ -1,7 +1,8 @@
 // The page under abuse, in headless Chromium: broken files dropped while a
 // preset animates, preset clicks in a hurry with broken drops and garbage
-// fragments between them. The page must keep its hand, say what was wrong
-// as text, end on the last preset asked for, and log no errors.
+// fragments between them, a lost WebGL context. The page must keep its
+// hand, say what was wrong as text, end on the last preset asked for, draw
+// again when the context comes back, and log no errors.
 //
 //   node --test tests/browser/robust.test.mjs      (after `npm run build`)
 import assert from 'node:assert/strict';
@@ -137,4 +138,42 @@ test('preset clicks in a hurry, with broken drops and garbage fragments between 
   await page.waitForFunction(() => window.__sweephand.source === 'webxr.glb' || /webxr/.test(window.__sweephand.lastError ?? ''), null, { timeout: 20_000 });
   assert.equal(await page.evaluate(() => window.__sweephand.hand.vertexCount), 1360);
   assert.deepEqual(session.problems, []);
+});
+
+test('a lost WebGL context is survived, and the hand is drawn again when it comes back', { timeout: 60_000 }, async () => {
+  /** The fraction of canvas pixels that look like skin. */
+  const skin = () => page.evaluate(() => {
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width;
+    t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] - d[i + 2] > 28 && d[i] >= d[i + 1] && d[i] > 40) n++;
+    return n / (t.width * t.height);
+  });
+  await settle(page);
+  const drawn = await skin();
+  assert.ok(drawn > 0.02, `the hand covers ${drawn} of the canvas before`);
+  const lost = await page.evaluate(() => {
+    const gl = document.getElementById('view').getContext('webgl2');
+    window.__lose = gl.getExtension('WEBGL_lose_context');
+    if (!window.__lose) return 'no WEBGL_lose_context';
+    window.__lose.loseContext();
+    return gl.isContextLost();
+  });
+  assert.equal(lost, true);
+  // The page keeps working while the context is gone.
+  await page.getByTestId('preset-victory').click();
+  await settle(page);
+  assert.equal(await page.evaluate(() => window.__sweephand.preset), 'victory');
+  await page.evaluate(() => window.__lose.restoreContext());
+  await page.waitForFunction(() => !document.getElementById('view').getContext('webgl2').isContextLost(), null, { timeout: 10_000 });
+  await page.getByTestId('preset-fist').click();
+  await settle(page);
+  const again = await skin();
+  assert.ok(again > 0.02, `the hand covers ${again} of the canvas after the context came back`);
+  assert.deepEqual(session.problems, [], 'the page logged errors');
 });
