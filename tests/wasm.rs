@@ -129,11 +129,12 @@ fn contacts_objects_and_options_inside_wasm() {
         .chunks(9)
         .any(|k| (k[7] as u32, k[8] as u32) == (0, 1) || (k[7] as u32, k[8] as u32) == (1, 0));
     assert!(thumb_index, "no thumb–index contact at pinch");
-    assert_eq!(JsHand::part_name(5.0).unwrap(), "palm");
-    assert_eq!(JsHand::part_name(9.0).unwrap(), "object:3");
+    assert_eq!(JsHand::part_name(5.0.into()).unwrap(), "palm");
+    assert_eq!(JsHand::part_name(9.0.into()).unwrap(), "object:3");
     for bad in [-1.0, 1.5, 6.0, f64::NAN] {
-        assert!(JsHand::part_name(bad).is_err(), "{bad}");
+        assert!(JsHand::part_name(bad.into()).is_err(), "{bad}");
     }
+    assert!(JsHand::part_name(JsValue::NULL).is_err());
     let v3 = |a: [f32; 3]| JsValue::from(js_sys::Float32Array::from(&a[..]));
     let e = message(h.add_sphere(v3([f32::NAN, 0.0, 0.0]), 0.03).unwrap_err());
     assert!(e.contains("not a finite number"), "{e}");

@@ -633,7 +633,20 @@ impl JsHand {
     /// `palm`, or `object:<id>`.
     /// Throws for a number that is no part's code.
     #[wasm_bindgen(js_name = partName)]
-    pub fn part_name(code: f64) -> Result<String, JsError> {
+    pub fn part_name(
+        #[wasm_bindgen(unchecked_param_type = "number")] code: JsValue,
+    ) -> Result<String, JsError> {
+        // Taken as a value: as an f64, null and "3" would pass as numbers.
+        let code = code.as_f64().ok_or_else(|| {
+            JsError::new(&format!(
+                "a part code is a number, not {}",
+                if code.is_undefined() {
+                    "undefined".into()
+                } else {
+                    type_name(&code)
+                }
+            ))
+        })?;
         let first_object = crate::hand::collide::OBJECT_CODE + 1;
         let ok = code.fract() == 0.0
             && (0.0..=f64::from(1u32 << 24)).contains(&code)
@@ -641,7 +654,8 @@ impl JsHand {
                 || code >= f64::from(first_object));
         if !ok {
             return Err(JsError::new(&format!(
-                "{code} is not a part code: 0–4 are the digits, 5 the palm, {first_object} and up objects"
+                "{} is not a part code: 0–4 are the digits, 5 the palm, {first_object} and up objects",
+                show(code)
             )));
         }
         Ok(crate::hand::collide::Part::from_code(code as u32).name())

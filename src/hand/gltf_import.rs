@@ -1656,7 +1656,7 @@ fn map_joints(
     };
     if !m.is_finite() || m.determinant() == 0.0 || !m.inverse().is_finite() {
         return Err(HandError::NotAHand(format!(
-            "the transform from bind space to world space (at node {from} {:?}) is degenerate (zero scale)",
+            "the transform from bind space to world space (at node {from} {:?}) is degenerate (a zero, infinite or NaN scale)",
             tree.name(from)
         )));
     }

@@ -103,6 +103,8 @@ test('what a careful user would expect of odd but meaningful arguments', () => {
   assert.throws(() => h.setOption('nope', 'x'), /unknown option name "nope"/);
   assert.throws(() => h.setOption('sphereSpacing', 'x'), /option sphereSpacing needs a boolean or a number, not string/);
   assert.throws(() => h.setAngle('x'.repeat(100000), 0), (e) => e.message.length < 400);
+  assert.throws(() => Hand.partName(null), /a part code is a number, not null/);
+  assert.equal(Hand.partName(5), 'palm');
   // [u, v] pairs are points too.
   const n = h.palmLines().length;
   h.addPalmLine([[0.2, 0.3], [0.5, 0.4], [0.8, 0.5]]);
