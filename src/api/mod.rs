@@ -211,6 +211,9 @@ pub(crate) struct SharedHand {
     revision: Cell<u64>,
     /// Called after every such bump (viewers schedule a frame).
     watchers: RefCell<Vec<Weak<dyn Fn()>>>,
+    /// The revision of the last step of a viewer's preset animation: other
+    /// viewers draw it but do not make an undo step of every frame.
+    tween_revision: Cell<u64>,
 }
 
 impl SharedHand {
@@ -219,6 +222,7 @@ impl SharedHand {
             hand: RefCell::new(hand),
             revision: Cell::new(0),
             watchers: RefCell::new(Vec::new()),
+            tween_revision: Cell::new(u64::MAX),
         })
     }
 
@@ -257,8 +261,30 @@ impl SharedHand {
         }
     }
 
+    /// Marks the hand changed by a step of a preset animation.
+    pub(crate) fn touch_tween(&self) {
+        self.touch();
+        self.tween_revision.set(self.revision.get());
+    }
+
+    /// Whether the last change was a step of a preset animation.
+    pub(crate) fn tweening(&self) -> bool {
+        self.tween_revision.get() == self.revision.get()
+    }
+
+    /// Calls `f` after every change (once, however often it is asked).
     pub(crate) fn watch(&self, f: &Rc<dyn Fn()>) {
-        self.watchers.borrow_mut().push(Rc::downgrade(f));
+        let mut w = self.watchers.borrow_mut();
+        let g = Rc::downgrade(f);
+        if !w.iter().any(|x| Weak::ptr_eq(x, &g)) {
+            w.push(g);
+        }
+    }
+
+    /// Stops calling `f`.
+    pub(crate) fn unwatch(&self, f: &Rc<dyn Fn()>) {
+        let g = Rc::downgrade(f);
+        self.watchers.borrow_mut().retain(|x| !Weak::ptr_eq(x, &g));
     }
 }
 

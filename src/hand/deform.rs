@@ -364,14 +364,11 @@ impl Hand {
     /// fist's fingers curl until they press on the palm and its thumb onto
     /// the fingers; a pinch's thumb and index close until their tips meet.
     pub fn preset(&self, name: &str) -> Result<Pose, HandError> {
+        Hand::check_preset(name)?;
         if name == "rest" {
             return Ok(self.rig.rest_pose);
         }
-        let table = dof::preset_degrees(name).ok_or_else(|| HandError::UnknownName {
-            kind: "preset",
-            name: name.to_string(),
-            hint: format!("presets are {}", PRESET_NAMES.join(", ")),
-        })?;
+        let table = dof::preset_degrees(name).expect("a preset checked above");
         let mut pose = [0.0; DOF_COUNT];
         for (dof_name, deg) in table {
             let i = dof::dof_index(dof_name).expect("preset tables name real DOFs");
@@ -381,6 +378,18 @@ impl Hand {
             *a = a.clamp(self.limits[i].0, self.limits[i].1);
         }
         Ok(self.fit_preset(name, pose))
+    }
+
+    /// The error for a name that is no preset's.
+    pub fn check_preset(name: &str) -> Result<(), HandError> {
+        if name == "rest" || dof::preset_degrees(name).is_some() {
+            return Ok(());
+        }
+        Err(HandError::UnknownName {
+            kind: "preset",
+            name: name.to_string(),
+            hint: format!("presets are {}", PRESET_NAMES.join(", ")),
+        })
     }
 
     /// Sets every angle to a preset's. The first call for a preset fits it
@@ -634,14 +643,7 @@ impl Hand {
     /// [`super::state::MAX_CHARS`] is an error naming the problem, and the
     /// hand is left as it was. Takes effect at the next update.
     pub fn decode_state(&mut self, s: &str) -> Result<(), HandError> {
-        let state = super::state::decode(s)?;
-        let lines = state.lines.len() + if state.creases { 3 } else { 0 };
-        if lines > palm::MAX_LINES {
-            return Err(HandError::InvalidArgument(format!(
-                "the state string has {lines} palm lines; a palm holds at most {}",
-                palm::MAX_LINES
-            )));
-        }
+        let state = Self::read_state(s)?;
         self.set_angles(&state.pose)?;
         self.palm.clear_lines();
         self.creases.clear();
@@ -657,6 +659,25 @@ impl Hand {
             self.palm.add_line_as_is(&l.points, l.width, l.depth)?;
         }
         Ok(())
+    }
+
+    /// The error [`Hand::decode_state`] would give for `s`, if any, without
+    /// changing the hand.
+    pub fn check_state(&self, s: &str) -> Result<(), HandError> {
+        Self::read_state(s).map(drop)
+    }
+
+    /// A state string decoded and checked against what a palm holds.
+    fn read_state(s: &str) -> Result<super::state::State, HandError> {
+        let state = super::state::decode(s)?;
+        let lines = state.lines.len() + if state.creases { 3 } else { 0 };
+        if lines > palm::MAX_LINES {
+            return Err(HandError::InvalidArgument(format!(
+                "the state string has {lines} palm lines; a palm holds at most {}",
+                palm::MAX_LINES
+            )));
+        }
+        Ok(state)
     }
 
     /// The palm lines.

@@ -292,6 +292,13 @@ impl State {
             let (pose, done) = t.at(now / 1000.0);
             // Tween poses are within the limits and finite.
             let _ = self.shared.get_mut_quiet().set_angles(&pose);
+            // Other viewers of the hand draw every step; the last one is an
+            // ordinary change, which they may record.
+            if done {
+                self.shared.touch();
+            } else {
+                self.shared.touch_tween();
+            }
             self.seen = None;
             if done {
                 self.tween = None;
@@ -326,7 +333,9 @@ impl State {
             changed = true;
             // A change made through the Hand, not the viewer, is an undo
             // step of its own (nothing is recorded if the state is the same).
-            let editing = self.tween.is_some() || matches!(self.gesture, Gesture::Joint { .. });
+            let editing = self.tween.is_some()
+                || matches!(self.gesture, Gesture::Joint { .. })
+                || self.shared.tweening();
             if !editing && self.recorded != self.shared.revision() {
                 self.history.seal();
                 self.record(None);
@@ -697,6 +706,12 @@ impl Drop for Viewer {
             }
         }
         self.sched.callback.borrow_mut().take();
+        // Freed mid-animation, the hand still ends where it was going.
+        let tween = self.state.borrow_mut().tween.take();
+        if let Some(t) = tween {
+            let (to, _) = t.at(f64::INFINITY);
+            let _ = self.state.borrow().shared.get_mut().set_angles(&to);
+        }
         let st = self.state.borrow();
         let _ = st.canvas.style().remove_property("cursor");
         let _ = st.canvas.remove_attribute(CANVAS_MARK);
@@ -763,25 +778,41 @@ impl Viewer {
         hand: &JsHand,
         options: Option<ViewerOptions>,
     ) -> Result<Viewer, JsValue> {
-        let canvas: HtmlCanvasElement = canvas.dyn_into().map_err(|v: JsValue| {
-            let what = if v.is_null() {
-                "null".to_string()
-            } else if v.is_undefined() {
-                "undefined".to_string()
+        // A canvas of another document (an iframe's) is no instance of this
+        // window's HTMLCanvasElement, but is a canvas all the same.
+        let tag = crate::api::args::get(&canvas, &"tagName".into(), "the canvas's tagName")
+            .ok()
+            .and_then(|t| t.as_string());
+        let canvas: HtmlCanvasElement =
+            if tag.as_deref() == Some("CANVAS") && !canvas.is_instance_of::<HtmlCanvasElement>() {
+                canvas.unchecked_into()
             } else {
-                js_sys::Reflect::get(&v, &"constructor".into())
-                    .ok()
-                    .and_then(|c| js_sys::Reflect::get(&c, &"name".into()).ok())
-                    .and_then(|n| n.as_string())
-                    .unwrap_or_else(|| v.js_typeof().as_string().unwrap_or_default())
+                canvas.dyn_into().map_err(|v: JsValue| {
+                    let what = if v.is_null() {
+                        "null".to_string()
+                    } else if v.is_undefined() {
+                        "undefined".to_string()
+                    } else {
+                        js_sys::Reflect::get(&v, &"constructor".into())
+                            .ok()
+                            .and_then(|c| js_sys::Reflect::get(&c, &"name".into()).ok())
+                            .and_then(|n| n.as_string())
+                            .unwrap_or_else(|| v.js_typeof().as_string().unwrap_or_default())
+                    };
+                    js_error(&format!("new Viewer needs a <canvas> element, not {what}"))
+                })?
             };
-            js_error(&format!("new Viewer needs a <canvas> element, not {what}"))
+        // Every DOM call below would throw inside wasm for something that
+        // passes for a canvas but is not one (a Proxy of a canvas: "Illegal
+        // invocation"), leaving the hand borrowed and the stack unwound
+        // past wasm. One guarded read first tells.
+        crate::api::args::get(&canvas, &"width".into(), "the canvas").map_err(|_| {
+            js_error(
+                "new Viewer needs a <canvas> element itself, not a Proxy or other wrapper of one",
+            )
         })?;
-        if canvas.get_attribute(CANVAS_MARK).is_some() {
-            return Err(js_error(
-                "this canvas already has a Viewer: free() that one first",
-            ));
-        }
+        // The options first (their getters may run code), then the check
+        // that the canvas has no Viewer yet.
         let options: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         let mut shown = Shown::default();
         if let Some(names) = overlay_names_of(&options)? {
@@ -792,6 +823,11 @@ impl Viewer {
                     return Err(unknown_overlay(&n));
                 }
             }
+        }
+        if canvas.get_attribute(CANVAS_MARK).is_some() {
+            return Err(js_error(
+                "this canvas already has a Viewer: free() that one first",
+            ));
         }
         let renderer = Renderer::new(&canvas)?;
         let _ = canvas.set_attribute(CANVAS_MARK, "");
@@ -933,22 +969,43 @@ impl Viewer {
 
     fn listen(&mut self, canvas: &HtmlCanvasElement) -> Result<(), JsValue> {
         let t: &EventTarget = canvas.as_ref();
+        // Events are checked for their kind before they are read: a page
+        // may dispatch a plain MouseEvent named "pointermove", whose missing
+        // fields would throw inside wasm and leave the viewer borrowed.
         self.on(t, "pointerdown", true, |s, e| {
-            s.pointer_down(e.unchecked_ref())
+            if let Some(p) = e.dyn_ref::<PointerEvent>() {
+                s.pointer_down(p);
+            }
         })?;
         self.on(t, "pointermove", true, |s, e| {
-            s.pointer_move(e.unchecked_ref())
+            if let Some(p) = e.dyn_ref::<PointerEvent>() {
+                s.pointer_move(p);
+            }
         })?;
         self.on(t, "pointerup", true, |s, e| {
-            s.pointer_up(e.unchecked_ref(), false)
+            if let Some(p) = e.dyn_ref::<PointerEvent>() {
+                s.pointer_up(p, false);
+            }
         })?;
         self.on(t, "pointercancel", true, |s, e| {
-            s.pointer_up(e.unchecked_ref(), true)
+            if let Some(p) = e.dyn_ref::<PointerEvent>() {
+                s.pointer_up(p, true);
+            }
+        })?;
+        // A pointer whose capture is lost (the canvas moved in the document
+        // mid-touch) is gone: otherwise it stays a phantom finger, and every
+        // later one-finger drag pinches.
+        self.on(t, "lostpointercapture", true, |s, e| {
+            if let Some(p) = e.dyn_ref::<PointerEvent>() {
+                s.pointer_up(p, true);
+            }
         })?;
         self.on(t, "pointerleave", true, |s, _| s.set_hover(None))?;
         self.on(t, "wheel", false, |s, e| {
             e.prevent_default();
-            let w: &WheelEvent = e.unchecked_ref();
+            let Some(w) = e.dyn_ref::<WheelEvent>() else {
+                return;
+            };
             // Lines or pages count as 40 px.
             let k = if w.delta_mode() == 0 { 1.0 } else { 40.0 };
             s.camera
@@ -1010,6 +1067,12 @@ impl Viewer {
     #[wasm_bindgen(js_name = setHand)]
     pub fn set_hand(&mut self, hand: &JsHand) {
         let shared = hand.shared().clone();
+        if Rc::ptr_eq(&shared, &self.state.borrow().shared) {
+            // The hand it shows already (a page that sets it on every
+            // render): nothing to do.
+            return;
+        }
+        self.state.borrow().shared.unwatch(&self.waker);
         shared.watch(&self.waker);
         self.with(|s| {
             s.finish_gesture(false);
@@ -1164,6 +1227,8 @@ impl Viewer {
                 "seconds must be a number ≥ 0, not {seconds}"
             )));
         }
+        // Refused before anything changes (the ball, a running animation).
+        crate::hand::Hand::check_preset(name).map_err(|e| js_error(&e.to_string()))?;
         self.with(|s| {
             s.finish_gesture(false);
             s.drop_ball();
@@ -1199,6 +1264,13 @@ impl Viewer {
         #[wasm_bindgen(unchecked_param_type = "string")] state: JsValue,
     ) -> Result<(), JsValue> {
         let state = &string_arg(&state, "the state string")?;
+        // Refused before anything changes (the ball, a running animation).
+        self.state
+            .borrow()
+            .shared
+            .get()
+            .check_state(state)
+            .map_err(|e| js_error(&e.to_string()))?;
         self.with(|s| {
             s.tween = None;
             s.drop_ball();

@@ -177,3 +177,116 @@ test('a lost WebGL context is survived, and the hand is drawn again when it come
   assert.ok(again > 0.02, `the hand covers ${again} of the canvas after the context came back`);
   assert.deepEqual(session.problems, [], 'the page logged errors');
 });
+
+test('the Viewer API under abuse: odd events, wrapped canvases, failing calls, two viewers, lost touches', { timeout: 60_000 }, async () => {
+  await settle(page);
+  const r = await page.evaluate(async () => {
+    const sw = window.__sweephand;
+    const Viewer = sw.viewer.constructor;
+    const Hand = sw.hand.constructor;
+    const out = {};
+    const canvas = (w = 200, h = 150) => {
+      const c = document.createElement('canvas');
+      c.style.width = `${w}px`;
+      c.style.height = `${h}px`;
+      document.body.append(c);
+      return c;
+    };
+    const wait = (ms) => new Promise((r) => setTimeout(r, ms));
+    // 1. A MouseEvent named like a pointer event is ignored.
+    const view = document.getElementById('view');
+    view.dispatchEvent(new MouseEvent('pointermove', { clientX: 10, clientY: 10, bubbles: true }));
+    view.dispatchEvent(new MouseEvent('pointerdown', { clientX: 10, clientY: 10, bubbles: true }));
+    await wait(100);
+    sw.viewer.setAngle('index.mcp.flex', 0.3);
+    out.afterMouseEvent = sw.viewer.canUndo;
+    // 2. A Proxy of a canvas is refused, and nothing is left borrowed.
+    const hand = Hand.default({ resolution: 1000 });
+    let proxyError = '';
+    for (let i = 0; i < 200; i++) {
+      try { new Viewer(new Proxy(canvas(), {}), hand); } catch (e) { proxyError = e.message; }
+    }
+    out.proxyError = proxyError;
+    hand.setAngle('index.mcp.flex', 0.5);
+    out.handAfterProxies = hand.angle('index.mcp.flex');
+    const fresh = Hand.default({ resolution: 1000 });
+    fresh.update();
+    out.freshAfterProxies = fresh.vertexCount;
+    // 3. Failing calls change nothing: the ball stays, an animation runs on.
+    const a = new Viewer(canvas(), hand);
+    a.setBall(true);
+    const thrown = [];
+    for (const call of [() => a.setState('garbage!!'), () => a.setPreset('nope')]) {
+      try { call(); } catch (e) { thrown.push(e.message); }
+    }
+    out.thrown = thrown;
+    out.ballKept = a.ball !== undefined && a.ball !== null;
+    a.setBall(false);
+    a.setPreset('fist', 2);
+    try { a.setState('xx'); } catch (e) { thrown.push(e.message); }
+    out.stillAnimating = a.animating;
+    a.setPreset('rest', 0);
+    // 4. A second viewer of the hand draws the other's animation, as one undo step.
+    const b = new Viewer(canvas(), hand);
+    await wait(300);
+    const before = b.frames;
+    a.setPreset('victory', 0.4);
+    await wait(900);
+    out.bFramesDuringAnimation = b.frames - before;
+    let steps = 0;
+    while (b.undo() && steps < 50) steps++;
+    out.bUndoSteps = steps;
+    // 5. setHand with the hand it shows is nothing: the history stays.
+    a.setPreset('point', 0);
+    for (let i = 0; i < 1000; i++) a.setHand(hand);
+    out.historyKept = a.canUndo;
+    // 6. A touch whose capture is lost is gone: a later one-finger drag orbits.
+    const c6 = canvas(300, 300);
+    const v6 = new Viewer(c6, hand);
+    await wait(200);
+    const box = c6.getBoundingClientRect();
+    const at = (x, y, id, type) => ({ pointerId: id, pointerType: 'touch', isPrimary: id === 7, clientX: box.left + x, clientY: box.top + y, bubbles: true, buttons: type === 'pointerup' ? 0 : 1 });
+    c6.dispatchEvent(new PointerEvent('pointerdown', at(20, 20, 7, 'pointerdown')));
+    c6.dispatchEvent(new PointerEvent('lostpointercapture', at(20, 20, 7, 'lostpointercapture')));
+    const yaw0 = v6.view.yaw;
+    c6.dispatchEvent(new PointerEvent('pointerdown', at(10, 150, 8, 'pointerdown')));
+    for (let k = 1; k <= 10; k++) c6.dispatchEvent(new PointerEvent('pointermove', at(10 + 20 * k, 150, 8, 'pointermove')));
+    c6.dispatchEvent(new PointerEvent('pointerup', at(210, 150, 8, 'pointerup')));
+    out.orbited = v6.view.yaw !== yaw0;
+    // 7. An options getter cannot put a second viewer on the canvas.
+    const c7 = canvas();
+    let inner;
+    let outerError = '';
+    try {
+      new Viewer(c7, hand, { get overlays() { inner = new Viewer(c7, hand); return ['handles']; } });
+    } catch (e) { outerError = e.message; }
+    out.outerError = outerError;
+    out.innerMade = inner !== undefined;
+    // 8. Freed mid-animation, the hand ends where it was going.
+    a.setPreset('rest', 0);
+    a.setPreset('fist', 2);
+    a.free();
+    const h2 = Hand.default({ side: hand.side, resolution: 1000 });
+    h2.setPreset('fist');
+    out.endedAtFist = Math.abs(hand.angle('index.mcp.flex') - h2.angle('index.mcp.flex')) < 1e-5;
+    for (const v of [b, v6, inner]) v?.free();
+    for (const h of [hand, fresh, h2]) h.free();
+    return out;
+  });
+  assert.equal(r.afterMouseEvent, true, 'the viewer works after MouseEvents named pointer events');
+  assert.match(r.proxyError, /needs a <canvas> element itself, not a Proxy/);
+  assert.equal(r.handAfterProxies, 0.5);
+  assert.ok(r.freshAfterProxies > 900, 'a new hand works after 200 refused Proxy canvases');
+  assert.match(r.thrown[0], /not a base64url character/);
+  assert.match(r.thrown[1], /unknown preset name "nope"/);
+  assert.equal(r.ballKept, true, 'a failing setState or setPreset took the ball');
+  assert.equal(r.stillAnimating, true, 'a failing setState stopped the animation');
+  assert.ok(r.bFramesDuringAnimation >= 3, `the second viewer drew ${r.bFramesDuringAnimation} frames of the animation`);
+  assert.ok(r.bUndoSteps <= 2, `the second viewer made ${r.bUndoSteps} undo steps of one animation`);
+  assert.equal(r.historyKept, true);
+  assert.equal(r.orbited, true, 'a lost touch stayed as a phantom finger');
+  assert.match(r.outerError, /already has a Viewer/);
+  assert.equal(r.innerMade, true);
+  assert.equal(r.endedAtFist, true);
+  assert.deepEqual(session.problems.filter((p) => !/console.error: sweephand Viewer/.test(p)), [], 'the page logged errors');
+});
