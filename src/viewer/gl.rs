@@ -202,11 +202,12 @@ impl Renderer {
         attrs.set_depth(true);
         // Kept so tests (and "save image") can read what is on screen.
         attrs.set_preserve_drawing_buffer(true);
-        let gl: Gl = canvas
+        let context = canvas
             .get_context_with_context_options("webgl2", &attrs)?
-            .ok_or_else(|| err("this canvas gives no WebGL2 context: it already has another kind (2d or webgl), or the browser has no WebGL2"))?
-            .dyn_into()
-            .map_err(|_| err("the canvas gave no WebGL2 context"))?;
+            .ok_or_else(|| err("this canvas gives no WebGL2 context: it already has another kind (2d or webgl), or the browser has no WebGL2"))?;
+        // `getContext("webgl2")` gives a WebGL2 context or null; one of an
+        // iframe's canvas is of that window's class, not an instance of ours.
+        let gl: Gl = context.unchecked_into();
         let p = |vs: &str, fs: &str| program(&gl, vs, fs).map_err(err);
         let skin = p(HAND_VS, HAND_FS)?;
         let shadow = p(HAND_VS, SHADOW_FS)?;

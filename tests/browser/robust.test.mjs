@@ -269,6 +269,15 @@ test('the Viewer API under abuse: odd events, wrapped canvases, failing calls, t
     const h2 = Hand.default({ side: hand.side, resolution: 1000 });
     h2.setPreset('fist');
     out.endedAtFist = Math.abs(hand.angle('index.mcp.flex') - h2.angle('index.mcp.flex')) < 1e-5;
+    // 9. A canvas of an iframe's document is a canvas.
+    const frame = document.createElement('iframe');
+    document.body.append(frame);
+    const fc = frame.contentDocument.createElement('canvas');
+    frame.contentDocument.body.append(fc);
+    try {
+      new Viewer(fc, hand).free();
+      out.iframe = 'ok';
+    } catch (e) { out.iframe = e.message; }
     for (const v of [b, v6, inner]) v?.free();
     for (const h of [hand, fresh, h2]) h.free();
     return out;
@@ -288,5 +297,6 @@ test('the Viewer API under abuse: odd events, wrapped canvases, failing calls, t
   assert.match(r.outerError, /already has a Viewer/);
   assert.equal(r.innerMade, true);
   assert.equal(r.endedAtFist, true);
+  assert.equal(r.iframe, 'ok');
   assert.deepEqual(session.problems.filter((p) => !/console.error: sweephand Viewer/.test(p)), [], 'the page logged errors');
 });
