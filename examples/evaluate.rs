@@ -7,46 +7,29 @@
 
 use std::fmt::Write;
 
+#[path = "../tests/common/hands.rs"]
+mod hands;
+
 use sweephand::hand::skinning::Method;
-use sweephand::hand::{Hand, Side};
+use sweephand::hand::Hand;
 use sweephand::quality::{edge_stretch, intersect, twist_tests, PalmFlesh, Regions, TwistGauge};
-
-const PRESETS: [&str; 8] = [
-    "flat",
-    "relaxed",
-    "fist",
-    "victory",
-    "point",
-    "ok",
-    "pinch",
-    "thumbs-up",
-];
-
-fn hands() -> Vec<(&'static str, Hand)> {
-    let webxr = std::fs::read(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/hands/webxr-generic-hand-right.glb"
-    ))
-    .expect("the WebXR hand in ../shared/hands/");
-    vec![
-        (
-            "default",
-            Hand::default_hand(Side::Right, 7500).expect("default hand"),
-        ),
-        ("webxr", Hand::from_glb(&webxr).expect("WebXR hand")),
-    ]
-}
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
-    let presets: &[&str] = if quick { &["fist"] } else { &PRESETS };
+    // Every preset but `rest` (where every method gives the rest mesh).
+    let presets: &[&str] = if quick {
+        &["fist"]
+    } else {
+        &Hand::preset_names()[1..]
+    };
     let angles: Vec<u32> = if quick {
         vec![0, 90, 180]
     } else {
         (0..=18).map(|k| k * 10).collect()
     };
     let mut out = String::from("{\"hands\":[");
-    for (hi, (name, mut h)) in hands().into_iter().enumerate() {
+    for (hi, name) in ["default", "webxr"].into_iter().enumerate() {
+        let mut h = hands::load(name);
         let regions = Regions::new(&h);
         let flesh = PalmFlesh::new(&h);
         let rest = h.rest_mesh().positions.clone();

@@ -12,7 +12,7 @@ pub mod surface;
 
 pub use bspline::{CubicBSpline, InterpolationMatrix};
 pub use frame::Frame;
-pub use quat_curve::{QuatCurve, QuatInterpolation};
+pub use quat_curve::{QuatCurve, QuatInterpolation, SegmentSlerp};
 pub use surface::{BSplineSurface, SurfaceInterpolation};
 
 /// Helpers shared by the geometry tests.

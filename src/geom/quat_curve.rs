@@ -136,17 +136,24 @@ impl QuatCurve {
         self.slerp_at(t)
     }
 
-    /// Piecewise slerp at `t ∈ [0, 1]`.
     /// The segment `i` (between keys `i` and `i + 1`) and the fraction
-    /// `s` in it of parameter `t`, for [`QuatCurve::slerp_segment`]: fixed
-    /// for a fixed `t`, whatever the keys.
+    /// `s ∈ [0, 1]` in it of parameter `t`: fixed for a fixed `t`, whatever
+    /// the keys.
     #[must_use]
     pub fn segment_of(&self, t: f32) -> (usize, f32) {
         let t = t.clamp(0.0, 1.0);
+        // Segment i with params[i] ≤ t < params[i+1] (the last one for t = 1).
         let n = self.params.len();
         let i = self.params[1..n - 1].partition_point(|&u| u <= t);
         let (u0, u1) = (self.params[i], self.params[i + 1]);
         (i, ((t - u0) / (u1 - u0)).clamp(0.0, 1.0))
+    }
+
+    /// The slerp of segment `i` (see [`QuatCurve::segment_of`]), its angle
+    /// found once for any number of fractions.
+    #[must_use]
+    pub fn segment(&self, i: usize) -> SegmentSlerp {
+        SegmentSlerp::new(self.keys[i], self.keys[i + 1])
     }
 
     /// Whether the curve is the paper's piecewise slerp (the keys alone
@@ -156,19 +163,13 @@ impl QuatCurve {
         self.smooth.is_none()
     }
 
+    /// Piecewise slerp at `t ∈ [0, 1]`.
     fn slerp_at(&self, t: f32) -> Quat {
-        // Segment i with params[i] ≤ t < params[i+1] (the last one for t = 1).
-        let n = self.params.len();
-        let i = self.params[1..n - 1].partition_point(|&u| u <= t);
-        let (u0, u1) = (self.params[i], self.params[i + 1]);
-        if t <= u0 {
-            return self.keys[i];
+        match self.segment_of(t) {
+            (i, s) if s <= 0.0 => self.keys[i],
+            (i, s) if s >= 1.0 => self.keys[i + 1],
+            (i, s) => self.keys[i].slerp(self.keys[i + 1], s),
         }
-        if t >= u1 {
-            return self.keys[i + 1];
-        }
-        let s = (t - u0) / (u1 - u0);
-        self.keys[i].slerp(self.keys[i + 1], s)
     }
 
     /// The interpolation mode.
@@ -190,6 +191,40 @@ impl QuatCurve {
     #[must_use]
     pub fn keys(&self) -> &[Quat] {
         &self.keys
+    }
+}
+
+/// Slerp between two sign-aligned unit keys with their angle found once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentSlerp {
+    q0: Vec4,
+    q1: Vec4,
+    theta: f32,
+    /// `1 / sin θ`, or 0 where the keys are so close that a lerp does.
+    inv_sin: f32,
+}
+
+impl SegmentSlerp {
+    fn new(q0: Quat, q1: Quat) -> SegmentSlerp {
+        let theta = q0.dot(q1).clamp(-1.0, 1.0).acos();
+        SegmentSlerp {
+            q0: Vec4::from(q0),
+            q1: Vec4::from(q1),
+            theta,
+            inv_sin: if theta > 1e-4 { 1.0 / theta.sin() } else { 0.0 },
+        }
+    }
+
+    /// The unit rotation at fraction `s ∈ [0, 1]`.
+    #[must_use]
+    pub fn at(&self, s: f32) -> Quat {
+        let v = if self.inv_sin == 0.0 {
+            self.q0.lerp(self.q1, s)
+        } else {
+            self.q0 * (((1.0 - s) * self.theta).sin() * self.inv_sin)
+                + self.q1 * ((s * self.theta).sin() * self.inv_sin)
+        };
+        Quat::from_vec4(v.normalize())
     }
 }
 

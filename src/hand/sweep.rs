@@ -273,35 +273,18 @@ impl Sweep {
     /// bases and slerp segments are computed once ([`Sweep::new`]); per
     /// update a segment's angle is found once for all its samples.
     fn tabulate(&mut self) {
-        let keys = self.orientation.keys();
-        let mut seg = usize::MAX;
-        let (mut q0, mut q1, mut theta, mut inv_sin) =
-            (Quat::IDENTITY, Quat::IDENTITY, 0.0f32, 0.0f32);
+        let mut seg = (usize::MAX, self.orientation.segment(0));
         for (i, at) in self.samples.iter().enumerate() {
             self.table.origin[i] = self.trajectory.combine(at.span, &at.basis);
-            if !self.orientation.is_piecewise_slerp() {
-                self.table.rotation[i] =
-                    Mat3::from_quat(self.orientation.eval(SweepTable::t_of(i, 0.0)));
-                continue;
-            }
-            if at.segment != seg {
-                seg = at.segment;
-                (q0, q1) = (keys[seg], keys[seg + 1]);
-                // Keys are sign-aligned: the short way round.
-                let d = q0.dot(q1).clamp(-1.0, 1.0);
-                theta = d.acos();
-                inv_sin = if theta > 1e-4 { 1.0 / theta.sin() } else { 0.0 };
-            }
-            let q = if inv_sin == 0.0 {
-                q0.lerp(q1, at.frac)
+            let q = if self.orientation.is_piecewise_slerp() {
+                if at.segment != seg.0 {
+                    seg = (at.segment, self.orientation.segment(at.segment));
+                }
+                seg.1.at(at.frac)
             } else {
-                let (a, b) = (
-                    ((1.0 - at.frac) * theta).sin() * inv_sin,
-                    (at.frac * theta).sin() * inv_sin,
-                );
-                Quat::from_vec4(glam::Vec4::from(q0) * a + glam::Vec4::from(q1) * b)
+                self.orientation.eval(SweepTable::t_of(i, 0.0))
             };
-            self.table.rotation[i] = Mat3::from_quat(q.normalize());
+            self.table.rotation[i] = Mat3::from_quat(q);
         }
         self.table.fill_simd();
     }

@@ -70,3 +70,24 @@ export function assertAnglesEqual(actual, expected, what) {
   const worst = Math.max(...actual.map((a, i) => Math.abs(a - expected[i])));
   assert.ok(worst < 1e-5, `${what}: angles differ by up to ${worst} rad`);
 }
+
+/**
+ * Copies the page's `#view` canvas (the viewer keeps its drawing buffer)
+ * into the page as `window.__testPixels[key]`; returns the fraction of its
+ * pixels that are skin-coloured (warm: red well above blue).
+ */
+export function grabSkin(page, key) {
+  return page.evaluate((key) => {
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width;
+    t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    (window.__testPixels ??= {})[key] = d;
+    let skin = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] - d[i + 2] > 28 && d[i] >= d[i + 1] && d[i] > 40) skin++;
+    return skin / (t.width * t.height);
+  }, key);
+}

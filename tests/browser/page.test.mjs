@@ -11,7 +11,7 @@ import { randomBytes } from 'node:crypto';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, ROOT, openPage, settle as settlePage } from './harness.mjs';
+import { DOCS, ROOT, grabSkin, openPage, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1000, height: 720 };
 const WEBXR_GLB = join(ROOT, '..', 'shared', 'hands', 'webxr-generic-hand-right.glb');
@@ -48,21 +48,7 @@ const lastError = (p = page) => p.evaluate(() => window.__sweephand.lastError);
 const settle = (p = page) => settlePage(p);
 
 /** Keeps the canvas pixels in the page under `key`; returns the fraction of skin-coloured pixels. */
-function grab(key, p = page) {
-  return p.evaluate((key) => {
-    const c = document.getElementById('view');
-    const t = document.createElement('canvas');
-    t.width = c.width;
-    t.height = c.height;
-    const g = t.getContext('2d');
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, t.width, t.height).data;
-    (window.__testPixels ??= {})[key] = d;
-    let skin = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i] - d[i + 2] > 28 && d[i] >= d[i + 1] && d[i] > 40) skin++;
-    return skin / (t.width * t.height);
-  }, key);
-}
+const grab = (key, p = page) => grabSkin(p, key);
 
 /** The fraction of pixels that differ by more than 8 in a channel between two grabs. */
 function diff(a, b, p = page) {

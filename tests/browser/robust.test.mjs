@@ -10,7 +10,7 @@ import { randomBytes } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { ROOT, assertAnglesEqual, openPage, presetAngles, settle } from './harness.mjs';
+import { ROOT, assertAnglesEqual, grabSkin, openPage, presetAngles, settle } from './harness.mjs';
 
 const WEBXR = readFileSync(join(ROOT, '..', 'shared', 'hands', 'webxr-generic-hand-right.glb'));
 
@@ -141,19 +141,7 @@ test('preset clicks in a hurry, with broken drops and garbage fragments between 
 });
 
 test('a lost WebGL context is survived, and the hand is drawn again when it comes back', { timeout: 60_000 }, async () => {
-  /** The fraction of canvas pixels that look like skin. */
-  const skin = () => page.evaluate(() => {
-    const c = document.getElementById('view');
-    const t = document.createElement('canvas');
-    t.width = c.width;
-    t.height = c.height;
-    const g = t.getContext('2d');
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, t.width, t.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i] - d[i + 2] > 28 && d[i] >= d[i + 1] && d[i] > 40) n++;
-    return n / (t.width * t.height);
-  });
+  const skin = () => grabSkin(page, 'context');
   await settle(page);
   const drawn = await skin();
   assert.ok(drawn > 0.02, `the hand covers ${drawn} of the canvas before`);
