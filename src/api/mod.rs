@@ -251,13 +251,17 @@ impl SharedHand {
     /// Marks the hand changed and wakes the watchers.
     pub(crate) fn touch(&self) {
         self.revision.set(self.revision.get() + 1);
-        let watchers: Vec<Rc<dyn Fn()>> = {
-            let mut w = self.watchers.borrow_mut();
-            w.retain(|f| f.strong_count() > 0);
-            w.iter().filter_map(Weak::upgrade).collect()
-        };
-        for f in watchers {
-            f();
+        // Called once a frame during an animation: no list is collected
+        // (that allocated). Each watcher is called with nothing borrowed, as
+        // it may watch or unwatch.
+        self.watchers.borrow_mut().retain(|f| f.strong_count() > 0);
+        for i in 0.. {
+            let Some(f) = self.watchers.borrow().get(i).map(Weak::clone) else {
+                break;
+            };
+            if let Some(f) = f.upgrade() {
+                f();
+            }
         }
     }
 

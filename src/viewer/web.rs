@@ -719,6 +719,22 @@ impl Drop for Viewer {
     }
 }
 
+/// Whether `v` is a canvas element of any document (see [`Viewer::new`]).
+fn is_canvas(v: &JsValue) -> bool {
+    let getter = js_sys::Reflect::get(&js_sys::global(), &"HTMLCanvasElement".into())
+        .and_then(|c| js_sys::Reflect::get(&c, &"prototype".into()))
+        .and_then(|p| {
+            js_sys::Reflect::get_own_property_descriptor(
+                p.unchecked_ref::<js_sys::Object>(),
+                &"width".into(),
+            )
+        })
+        .and_then(|d| js_sys::Reflect::get(&d, &"get".into()))
+        .ok()
+        .and_then(|g| g.dyn_into::<js_sys::Function>().ok());
+    getter.is_some_and(|g| js_sys::Reflect::apply(&g, v, &js_sys::Array::new()).is_ok())
+}
+
 fn overlay_names_of(options: &JsValue) -> Result<Option<Vec<String>>, JsValue> {
     use crate::api::args;
     args::check_options(
@@ -778,39 +794,31 @@ impl Viewer {
         hand: &JsHand,
         options: Option<ViewerOptions>,
     ) -> Result<Viewer, JsValue> {
-        // A canvas of another document (an iframe's) is no instance of this
-        // window's HTMLCanvasElement, but is a canvas all the same.
-        let tag = crate::api::args::get(&canvas, &"tagName".into(), "the canvas's tagName")
-            .ok()
-            .and_then(|t| t.as_string());
-        let canvas: HtmlCanvasElement =
-            if tag.as_deref() == Some("CANVAS") && !canvas.is_instance_of::<HtmlCanvasElement>() {
-                canvas.unchecked_into()
+        // One brand-checked read decides: the `width` getter of
+        // HTMLCanvasElement accepts a canvas of any document (an iframe's
+        // too) and throws, caught here, for anything else, a Proxy of a
+        // canvas or a look-alike included. Any later DOM call on those would
+        // throw inside wasm and leave the hand borrowed for good.
+        if !is_canvas(&canvas) {
+            let what = if canvas.is_null() {
+                "null".to_string()
+            } else if canvas.is_undefined() {
+                "undefined".to_string()
             } else {
-                canvas.dyn_into().map_err(|v: JsValue| {
-                    let what = if v.is_null() {
-                        "null".to_string()
-                    } else if v.is_undefined() {
-                        "undefined".to_string()
-                    } else {
-                        js_sys::Reflect::get(&v, &"constructor".into())
-                            .ok()
-                            .and_then(|c| js_sys::Reflect::get(&c, &"name".into()).ok())
-                            .and_then(|n| n.as_string())
-                            .unwrap_or_else(|| v.js_typeof().as_string().unwrap_or_default())
-                    };
-                    js_error(&format!("new Viewer needs a <canvas> element, not {what}"))
-                })?
+                js_sys::Reflect::get(&canvas, &"constructor".into())
+                    .ok()
+                    .and_then(|c| js_sys::Reflect::get(&c, &"name".into()).ok())
+                    .and_then(|n| n.as_string())
+                    .unwrap_or_else(|| canvas.js_typeof().as_string().unwrap_or_default())
             };
-        // Every DOM call below would throw inside wasm for something that
-        // passes for a canvas but is not one (a Proxy of a canvas: "Illegal
-        // invocation"), leaving the hand borrowed and the stack unwound
-        // past wasm. One guarded read first tells.
-        crate::api::args::get(&canvas, &"width".into(), "the canvas").map_err(|_| {
-            js_error(
-                "new Viewer needs a <canvas> element itself, not a Proxy or other wrapper of one",
-            )
-        })?;
+            return Err(js_error(&if what == "HTMLCanvasElement" {
+                "new Viewer needs a <canvas> element itself, not a Proxy or other wrapper of one"
+                    .to_string()
+            } else {
+                format!("new Viewer needs a <canvas> element, not {what}")
+            }));
+        }
+        let canvas: HtmlCanvasElement = canvas.unchecked_into();
         // The options first (their getters may run code), then the check
         // that the canvas has no Viewer yet.
         let options: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);

@@ -195,6 +195,7 @@ test('the Viewer API under abuse: odd events, wrapped canvases, failing calls, t
       try { new Viewer(new Proxy(canvas(), {}), hand); } catch (e) { proxyError = e.message; }
     }
     out.proxyError = proxyError;
+    try { new Viewer({ tagName: 'CANVAS', width: 300 }, hand); } catch (e) { out.lookAlike = e.message; }
     hand.setAngle('index.mcp.flex', 0.5);
     out.handAfterProxies = hand.angle('index.mcp.flex');
     const fresh = Hand.default({ resolution: 1000 });
@@ -272,6 +273,7 @@ test('the Viewer API under abuse: odd events, wrapped canvases, failing calls, t
   });
   assert.equal(r.afterMouseEvent, true, 'the viewer works after MouseEvents named pointer events');
   assert.match(r.proxyError, /needs a <canvas> element itself, not a Proxy/);
+  assert.match(r.lookAlike, /needs a <canvas> element, not Object/);
   assert.equal(r.handAfterProxies, 0.5);
   assert.ok(r.freshAfterProxies > 900, 'a new hand works after 200 refused Proxy canvases');
   assert.match(r.thrown[0], /not a base64url character/);
