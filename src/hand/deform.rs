@@ -670,7 +670,7 @@ impl Hand {
     /// A state string decoded and checked against what a palm holds.
     fn read_state(s: &str) -> Result<super::state::State, HandError> {
         let state = super::state::decode(s)?;
-        let lines = state.lines.len() + if state.creases { 3 } else { 0 };
+        let lines = state.lines.len() + if state.creases { palm::CREASES } else { 0 };
         if lines > palm::MAX_LINES {
             return Err(HandError::InvalidArgument(format!(
                 "the state string has {lines} palm lines; a palm holds at most {}",

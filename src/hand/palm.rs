@@ -94,6 +94,8 @@ const STROKE_STEP: f32 = 0.01;
 /// `MAX_LINE_POINTS × STROKE_STEP` (2.5 palm widths; a wiggly one) is
 /// resampled more coarsely.
 pub const MAX_LINE_POINTS: usize = 256;
+/// How many default creases a palm has ([`default_creases`]).
+pub const CREASES: usize = 3;
 /// The most palm lines a hand holds (its default creases included), so that
 /// every state string [`super::state::encode`] writes fits its limit.
 pub const MAX_LINES: usize = 15;
@@ -758,7 +760,7 @@ fn resample(uv: &[Vec2]) -> Vec<Vec2> {
 /// crease curving around the thumb's base, and the proximal and distal
 /// transverse creases.
 #[must_use]
-pub fn default_creases() -> [Vec<Vec2>; 3] {
+pub fn default_creases() -> [Vec<Vec2>; CREASES] {
     let v = |pts: &[(f32, f32)]| {
         pts.iter()
             .map(|&(u, v)| Vec2::new(u, v))
