@@ -12,7 +12,7 @@ use sweephand::quality::PalmFlesh;
 fn main() {
     let webxr = std::fs::read(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/hands/webxr-generic-hand-right.glb"
+        "/tests/fixtures/webxr-generic-hand-right.glb"
     ))
     .expect("WebXR hand");
     for (name, mut h) in [

@@ -5,7 +5,7 @@ use sweephand::hand::{Hand, Side};
 fn main() {
     let webxr = std::fs::read(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/hands/webxr-generic-hand-right.glb"
+        "/tests/fixtures/webxr-generic-hand-right.glb"
     ))
     .expect("the WebXR hand beside the repo");
     for (name, mut h) in [

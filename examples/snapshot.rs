@@ -74,7 +74,7 @@ fn main() {
         Hand::from_glb(
             &std::fs::read(concat!(
                 env!("CARGO_MANIFEST_DIR"),
-                "/../shared/hands/webxr-generic-hand-right.glb"
+                "/tests/fixtures/webxr-generic-hand-right.glb"
             ))
             .unwrap(),
         )

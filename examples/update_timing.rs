@@ -7,7 +7,7 @@ use sweephand::hand::{Hand, Side};
 fn main() {
     let webxr = std::fs::read(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/hands/webxr-generic-hand-right.glb"
+        "/tests/fixtures/webxr-generic-hand-right.glb"
     ));
     let mut cases: Vec<(String, Hand, f64)> = Vec::new();
     for res in [7500, 30000] {

@@ -8,10 +8,8 @@ secs="${1:-600}"
 shift || true
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(glb_import decode_state api_sequence)
-# Seeds from beside the repository (not copied into it): the WebXR hand.
-seeds=$(mktemp -d)
-trap 'rm -rf "$seeds"' EXIT
-[ -f ../../shared/hands/webxr-generic-hand-right.glb ] && cp ../../shared/hands/webxr-generic-hand-right.glb "$seeds/"
+# The test fixtures (the WebXR hand) are import seeds too.
+seeds=../tests/fixtures
 for t in "${targets[@]}"; do
   mkdir -p "corpus/$t"
   extra=()

@@ -52,7 +52,7 @@ async function renders(data) {
       if (hand.name === 'webxr') {
         await page.evaluate(async () => {
           const s = window.__sweephand;
-          const bytes = new Uint8Array(await (await fetch('/shared/hands/webxr-generic-hand-right.glb')).arrayBuffer());
+          const bytes = new Uint8Array(await (await fetch('/fixtures/webxr-generic-hand-right.glb')).arrayBuffer());
           s.setHand(s.hand.constructor.fromGlb(bytes), 'webxr-generic-hand-right.glb');
         });
       }

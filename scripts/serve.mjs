@@ -7,7 +7,7 @@
 //   /              -> www/
 //   /pkg/          -> pkg/            (the built npm package)
 //   /vendor/three/ -> node_modules/three (for www/examples/three.html)
-//   /shared/hands/ -> ../shared/hands/ (test meshes beside the repo, read-only)
+//   /fixtures/     -> tests/fixtures/ (the test meshes, read-only)
 //
 // Listens on 127.0.0.1 only. Also usable in-process:
 //   const { url, close } = await startServer({ port: 0 });
@@ -22,7 +22,7 @@ const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 
 export const MOUNTS = [
   ['/pkg/', join(ROOT, 'pkg')],
-  ['/shared/hands/', join(ROOT, '..', 'shared', 'hands')],
+  ['/fixtures/', join(ROOT, 'tests', 'fixtures')],
   // three.js from npm, for www/examples/three.html.
   ['/vendor/three/', join(ROOT, 'node_modules', 'three')],
   ['/', join(ROOT, 'www')],
@@ -76,7 +76,7 @@ async function handle(req, res) {
     return send(res, 405, 'method not allowed\n', { allow: 'GET, HEAD' });
   }
   const url = new URL(req.url, 'http://localhost');
-  // /pkg and /shared/hands without the slash: redirect, so relative URLs work.
+  // /pkg and /fixtures without the slash: redirect, so relative URLs work.
   for (const [prefix] of MOUNTS) {
     if (prefix !== '/' && url.pathname === prefix.slice(0, -1)) {
       res.writeHead(301, { location: prefix });

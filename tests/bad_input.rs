@@ -22,7 +22,7 @@ use sweephand::hand::{Hand, HandError, JointId, Mesh, RestJoints, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/hands/webxr-generic-hand-right.glb"
+    "/tests/fixtures/webxr-generic-hand-right.glb"
 ));
 
 // ---------------------------------------------------------------------------

@@ -47,7 +47,7 @@ fn exports_carry_the_material() {
     // The WebXR hand's own material comes through an export and back.
     let bytes = std::fs::read(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/hands/webxr-generic-hand-right.glb"
+        "/tests/fixtures/webxr-generic-hand-right.glb"
     ))
     .unwrap();
     let webxr = Hand::from_glb(&bytes).unwrap();

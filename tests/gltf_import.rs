@@ -12,7 +12,7 @@ use sweephand::hand::{HandError, JointId, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/hands/webxr-generic-hand-right.glb"
+    "/tests/fixtures/webxr-generic-hand-right.glb"
 ));
 
 // ---------------------------------------------------------------------------

@@ -31,7 +31,7 @@ static GLOBAL: Counting = Counting;
 
 const WEBXR: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/hands/webxr-generic-hand-right.glb"
+    "/tests/fixtures/webxr-generic-hand-right.glb"
 ));
 
 #[test]

@@ -11,7 +11,7 @@ use sweephand::hand::{Hand, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/hands/webxr-generic-hand-right.glb"
+    "/tests/fixtures/webxr-generic-hand-right.glb"
 ));
 
 fn hands() -> Vec<(&'static str, Hand)> {

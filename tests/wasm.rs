@@ -7,7 +7,7 @@ use wasm_bindgen_test::*;
 
 const WEBXR: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/hands/webxr-generic-hand-right.glb"
+    "/tests/fixtures/webxr-generic-hand-right.glb"
 ));
 
 fn opts(side: &str, resolution: f64) -> JsValue {

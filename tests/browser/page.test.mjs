@@ -14,7 +14,7 @@ import { after, before, test } from 'node:test';
 import { DOCS, ROOT, grabSkin, openPage, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1000, height: 720 };
-const WEBXR_GLB = join(ROOT, '..', 'shared', 'hands', 'webxr-generic-hand-right.glb');
+const WEBXR_GLB = join(ROOT, 'tests', 'fixtures', 'webxr-generic-hand-right.glb');
 const DEG = 180 / Math.PI;
 // The state string's coarsest angle step is 0.049°.
 const STEP = 0.06 / DEG;
@@ -395,7 +395,7 @@ test('the resolution select rebuilds the built-in hand, keeping its pose and lin
 });
 
 test('the WebXR hand loads through the file input; a broken file keeps it', { timeout: 90_000 }, async () => {
-  assert.ok(existsSync(WEBXR_GLB), `${WEBXR_GLB} is missing (../shared/hands beside the repo)`);
+  assert.ok(existsSync(WEBXR_GLB), `${WEBXR_GLB} is missing (tests/fixtures/)`);
   await settle();
   await grab('built-in');
   await page.getByTestId('glb-input').setInputFiles(WEBXR_GLB);
@@ -473,7 +473,7 @@ test('a .glb dropped on the view loads', { timeout: 60_000 }, async () => {
   await settle();
   assert.equal(await page.evaluate(() => window.__sweephand.viewer.canUndo), true);
   await page.evaluate(async () => {
-    const bytes = await (await fetch('/shared/hands/webxr-generic-hand-right.glb')).arrayBuffer();
+    const bytes = await (await fetch('/fixtures/webxr-generic-hand-right.glb')).arrayBuffer();
     const dt = new DataTransfer();
     dt.items.add(new File([bytes], 'dropped.glb', { type: 'model/gltf-binary' }));
     const stage = document.getElementById('stage');

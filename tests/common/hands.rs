@@ -5,13 +5,13 @@
 use sweephand::hand::collide::Shape;
 use sweephand::hand::{Hand, Side};
 
-/// The WebXR generic right hand, from `../shared/hands/`.
+/// The WebXR generic right hand, from `tests/fixtures/`.
 pub fn webxr() -> Hand {
     let bytes = std::fs::read(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/hands/webxr-generic-hand-right.glb"
+        "/tests/fixtures/webxr-generic-hand-right.glb"
     ))
-    .expect("the WebXR hand in ../shared/hands/");
+    .expect("the WebXR hand in tests/fixtures/");
     Hand::from_glb(&bytes).expect("the WebXR hand loads")
 }
 

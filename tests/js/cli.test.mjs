@@ -9,7 +9,7 @@ import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
 
 const CLI = fileURLToPath(new URL('../../pkg/cli.js', import.meta.url));
-const WEBXR = fileURLToPath(new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url));
+const WEBXR = fileURLToPath(new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url));
 let dir;
 let Hand;
 before(async () => {

@@ -11,7 +11,7 @@ before(async () => {
   Hand = mod.Hand;
 });
 
-const WEBXR = new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url);
+const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 const STRIDE = 9;
 
 /** The contacts as objects, with part names. */

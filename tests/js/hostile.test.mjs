@@ -17,7 +17,7 @@ before(async () => {
   Viewer = mod.Viewer;
 });
 
-const WEBXR = new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url);
+const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 
 /** What a refused call must not change, and proof the hand still works. */
 function snapshot(h) {

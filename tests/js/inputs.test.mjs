@@ -11,7 +11,7 @@ before(async () => {
   Hand = mod.Hand;
 });
 
-const WEBXR = new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url);
+const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 
 test('a non-string name is an Error naming the argument, and the hand still works', () => {
   const h = Hand.default({ resolution: 1000 });

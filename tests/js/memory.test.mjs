@@ -9,7 +9,7 @@ import init, { Hand } from '../../pkg/node.js';
 
 const wasm = await init();
 const memory = () => wasm.memory.buffer.byteLength;
-const webxr = new Uint8Array(readFileSync(new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url)));
+const webxr = new Uint8Array(readFileSync(new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url)));
 
 /** Runs `step(i)` `n` times; returns the memory after a tenth of them and at the end. */
 function flat(n, step) {

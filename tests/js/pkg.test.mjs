@@ -10,7 +10,7 @@ import { before, describe, test } from 'node:test';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
 const PKG_DIR = new URL('../../pkg/', import.meta.url);
-const WEBXR_GLB = new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url);
+const WEBXR_GLB = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 const REST_TOLERANCE = 1e-4; // metres
 
 const REQUIRED_PRESETS = ['rest', 'flat', 'relaxed', 'fist', 'victory', 'point', 'ok', 'pinch', 'thumbs-up'];

@@ -10,7 +10,7 @@ before(async () => {
   Hand = mod.Hand;
 });
 
-const WEBXR = new URL('../../../shared/hands/webxr-generic-hand-right.glb', import.meta.url);
+const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 const STEP = (Math.PI / 180) * 0.06; // the coarsest DOF's quantisation step is 0.049°
 
 test('every preset round-trips between hands, in at most 100 URL-safe characters', () => {
