@@ -6,10 +6,10 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use glam::Vec3;
 use sweephand::geom::Frame;
-use sweephand::hand::binding;
-use sweephand::hand::mesh::{compute_normals, WeldMap};
-use sweephand::hand::skeleton::{BONE_COUNT, JOINT_COUNT};
-use sweephand::hand::skinning::Method;
+use sweephand::hand::baseline::skinning::Method;
+use sweephand::hand::model::mesh::{compute_normals, WeldMap};
+use sweephand::hand::model::skeleton::{BONE_COUNT, JOINT_COUNT};
+use sweephand::hand::stages::binding;
 use sweephand::hand::{Hand, Side};
 
 fn hand_at_fist(resolution: u32) -> Hand {

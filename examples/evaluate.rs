@@ -10,7 +10,7 @@ use std::fmt::Write;
 #[path = "../tests/common/hands.rs"]
 mod hands;
 
-use sweephand::hand::skinning::Method;
+use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::Hand;
 use sweephand::quality::{edge_stretch, intersect, twist_tests, PalmFlesh, Regions, TwistGauge};
 

@@ -14,10 +14,10 @@ mod glb;
 mod raw_state;
 
 use glam::{Mat4, Vec3};
-use sweephand::hand::collide::Shape;
-use sweephand::hand::gltf_import::import_glb;
-use sweephand::hand::mesh::{MAX_TRIANGLES, MAX_VERTICES};
-use sweephand::hand::state::MAX_CHARS;
+use sweephand::hand::io::gltf_import::import_glb;
+use sweephand::hand::io::state::MAX_CHARS;
+use sweephand::hand::model::mesh::{MAX_TRIANGLES, MAX_VERTICES};
+use sweephand::hand::stages::collide::Shape;
 use sweephand::hand::{Hand, HandError, JointId, Mesh, RestJoints, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(

@@ -12,7 +12,7 @@ use hands::hold_ball;
 use std::collections::HashMap;
 
 use glam::Vec3;
-use sweephand::hand::collide::{Part, Shape};
+use sweephand::hand::stages::collide::{Part, Shape};
 use sweephand::hand::{Digit, Hand, HandError, Side};
 
 fn hands() -> Vec<(&'static str, Hand)> {

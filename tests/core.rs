@@ -1,7 +1,7 @@
 //! The deformation core on real hands: the default hand and the WebXR hand.
 
 use glam::Vec3;
-use sweephand::hand::dof::DOFS;
+use sweephand::hand::model::dof::DOFS;
 use sweephand::hand::{Digit, Hand, JointId, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
@@ -95,7 +95,8 @@ fn finger_vertices(h: &Hand) -> Vec<Option<Digit>> {
                 if dist < best.0 {
                     // Past the web: beyond OWN_FROM of the first phalanx (with
                     // a margin, since the sweep's t is not exactly this s).
-                    let own = k >= 2 || (k == 1 && s > sweephand::hand::binding::OWN_FROM + 0.05);
+                    let own =
+                        k >= 2 || (k == 1 && s > sweephand::hand::stages::binding::OWN_FROM + 0.05);
                     best = (dist, own.then_some(d));
                 }
             }

@@ -1,7 +1,7 @@
 //! glTF export read back natively: the gltf crate parses it, the posed
 //! positions come back, and a skinned export is a hand sweephand can pose.
 
-use sweephand::hand::gltf_import::import_glb;
+use sweephand::hand::io::gltf_import::import_glb;
 use sweephand::hand::{Hand, HandError, Side};
 
 #[test]

@@ -7,7 +7,7 @@
 mod glb;
 
 use glam::{Mat4, Quat, Vec2, Vec3};
-use sweephand::hand::gltf_import::{import_glb, ImportedHand};
+use sweephand::hand::io::gltf_import::{import_glb, ImportedHand};
 use sweephand::hand::{HandError, JointId, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(

@@ -42,7 +42,7 @@ fn update_allocates_nothing() {
     ] {
         // Contacts, the response and an object are all exercised.
         let (_, hi) = hand.rest_mesh().bounds();
-        hand.add_object(sweephand::hand::collide::Shape::Sphere {
+        hand.add_object(sweephand::hand::stages::collide::Shape::Sphere {
             center: hi,
             radius: 0.03,
         })

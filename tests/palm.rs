@@ -203,7 +203,7 @@ fn a_palm_line_is_dormant_flat_and_follows_palm_line_depth() {
             "{name}: depth {fist} at fist, formula {expected}"
         );
         // Partial activation: one joint at half its range (from rest).
-        let idx = sweephand::hand::dof::dof_index("index.mcp.flex").unwrap();
+        let idx = sweephand::hand::model::dof::dof_index("index.mcp.flex").unwrap();
         let half = 0.5 * (h.rig().rest_pose[idx] + 90f32.to_radians());
         let (part, act) = offset(&mut h, Some("rest"), Some(("index.mcp.flex", half)));
         assert!((act[1] - 0.5).abs() < 1e-5, "{name}: activation {}", act[1]);

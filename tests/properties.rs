@@ -11,7 +11,7 @@ use std::sync::OnceLock;
 
 use glam::Vec3;
 use proptest::prelude::*;
-use sweephand::hand::skinning::Method;
+use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::{Hand, Side};
 
 fn base() -> &'static Hand {
@@ -123,7 +123,7 @@ proptest! {
                 3 => h.set_method(Method::ALL[k as usize % 3]),
                 4 => { let _ = h.add_palm_line(&[0.2, 0.3, x, 0.5, 0.7, 0.6], 0.004, 0.001); }
                 5 => { let _ = h.remove_palm_line(u32::from(k)); }
-                6 => { let _ = h.add_object(sweephand::hand::collide::Shape::Sphere { center: Vec3::new(0.0, 0.06, x.clamp(-1.0, 1.0) * 0.05), radius: 0.03 }); }
+                6 => { let _ = h.add_object(sweephand::hand::stages::collide::Shape::Sphere { center: Vec3::new(0.0, 0.06, x.clamp(-1.0, 1.0) * 0.05), radius: 0.03 }); }
                 7 => { let _ = h.grasp(u32::from(k % 4)); }
                 8 => { let s = h.encode_state(); h.decode_state(&s).unwrap(); }
                 _ => h.update(),

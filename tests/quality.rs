@@ -7,7 +7,7 @@
 mod hands;
 
 use glam::{Quat, Vec3};
-use sweephand::hand::skinning::Method;
+use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::{Hand, Side};
 use sweephand::quality::{edge_stretch, twist_tests, PalmFlesh, Regions, TwistGauge};
 

@@ -6,7 +6,7 @@
 mod hands;
 
 use glam::Vec3;
-use sweephand::hand::skinning::Method;
+use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::{Hand, Side};
 
 /// The default hand (3,000 vertices) and the WebXR hand.

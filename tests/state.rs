@@ -6,7 +6,7 @@ mod raw_state;
 
 use glam::Vec2;
 use raw_state::encode_raw;
-use sweephand::hand::state::{self, MAX_CHARS};
+use sweephand::hand::io::state::{self, MAX_CHARS};
 use sweephand::hand::{Hand, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
@@ -208,7 +208,7 @@ fn bad_strings_are_refused_with_a_reason_and_change_nothing() {
 
 #[test]
 fn the_fullest_palm_encodes_within_the_limit_and_decodes() {
-    use sweephand::hand::palm::{MAX_LINES, MAX_LINE_POINTS};
+    use sweephand::hand::stages::palm::{MAX_LINES, MAX_LINE_POINTS};
     let mut h = Hand::default_hand(Side::Right, 1000).unwrap();
     h.clear_palm_lines();
     // Wiggly strokes far longer than a palm: each keeps MAX_LINE_POINTS.

@@ -3,8 +3,8 @@
 //! to within a few degrees per DOF.
 
 use glam::{Quat, Vec3};
-use sweephand::hand::dof::DOFS;
-use sweephand::hand::track::MEDIAPIPE;
+use sweephand::hand::io::track::MEDIAPIPE;
+use sweephand::hand::model::dof::DOFS;
 use sweephand::hand::{Hand, HandError, JointId, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(

@@ -6,8 +6,8 @@
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
-use sweephand::hand::collide::Shape;
-use sweephand::hand::skinning::Method;
+use sweephand::hand::stages::collide::Shape;
+use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::{Hand, Side};
 
 fn hand() -> &'static Hand {

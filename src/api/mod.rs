@@ -14,8 +14,9 @@ use js_sys::{Array, Float32Array, Reflect, Uint32Array, WebAssembly};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-use crate::hand::collide::Shape;
-use crate::hand::{default_hand, Hand, HandError, Side};
+use crate::hand::model::default_hand;
+use crate::hand::stages::collide::Shape;
+use crate::hand::{Hand, HandError, Side};
 
 pub(crate) mod args;
 pub(crate) use args::string_arg;
@@ -573,7 +574,7 @@ impl JsHand {
         #[wasm_bindgen(unchecked_param_type = "'sweep' | 'lbs' | 'dqs'")] name: JsValue,
     ) -> Result<(), JsError> {
         let name = &string_arg(&name, "the method")?;
-        let m = crate::hand::skinning::Method::parse(name).ok_or_else(|| {
+        let m = crate::hand::baseline::skinning::Method::parse(name).ok_or_else(|| {
             JsError::new(&format!(
                 "method must be 'sweep', 'lbs' or 'dqs', not {name:?}"
             ))
@@ -677,10 +678,10 @@ impl JsHand {
                 }
             ))
         })?;
-        let first_object = crate::hand::collide::OBJECT_CODE + 1;
+        let first_object = crate::hand::stages::collide::OBJECT_CODE + 1;
         let ok = code.fract() == 0.0
             && (0.0..=f64::from(1u32 << 24)).contains(&code)
-            && (code < f64::from(crate::hand::collide::OBJECT_CODE)
+            && (code < f64::from(crate::hand::stages::collide::OBJECT_CODE)
                 || code >= f64::from(first_object));
         if !ok {
             return Err(JsError::new(&format!(
@@ -688,7 +689,7 @@ impl JsHand {
                 show(code)
             )));
         }
-        Ok(crate::hand::collide::Part::from_code(code as u32).name())
+        Ok(crate::hand::stages::collide::Part::from_code(code as u32).name())
     }
 
     /// Adds a ball (centre: 3 numbers, radius in metres, (0, 100]) the hand
@@ -795,7 +796,7 @@ impl JsHand {
         set(&o, "planes", &Float32Array::from(&planes[..]).into());
         let mut folds = Vec::new();
         for j in hand.folding().joints() {
-            let (p, n) = crate::hand::fold::Folding::plane(j, hand.sweeps());
+            let (p, n) = crate::hand::stages::fold::Folding::plane(j, hand.sweeps());
             folds.extend_from_slice(&p.to_array());
             folds.extend_from_slice(&n.to_array());
         }
@@ -915,13 +916,13 @@ impl JsHand {
             &o,
             "width",
             "addPalmLine",
-            crate::hand::deform::CREASE_WIDTH,
+            crate::hand::facade::CREASE_WIDTH,
         )?;
         let depth = number_field(
             &o,
             "depth",
             "addPalmLine",
-            crate::hand::deform::CREASE_DEPTH,
+            crate::hand::facade::CREASE_DEPTH,
         )?;
         let uv = args::points(&uv, "uv", 2)?;
         self.hand_mut()
@@ -992,8 +993,8 @@ impl JsHand {
         let hand = self.hand();
         let palm = hand.palm();
         let o = js_sys::Object::new();
-        set(&o, "rows", &(crate::hand::palm::ROWS as u32).into());
-        set(&o, "cols", &(crate::hand::palm::COLS as u32).into());
+        set(&o, "rows", &(crate::hand::stages::palm::ROWS as u32).into());
+        set(&o, "cols", &(crate::hand::stages::palm::COLS as u32).into());
         let pts: Vec<f32> = palm.grid().iter().flat_map(|p| p.to_array()).collect();
         set(&o, "points", &Float32Array::from(&pts[..]).into());
         let moving: Vec<u8> = (0..pts.len() / 3)

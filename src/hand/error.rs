@@ -30,7 +30,7 @@ pub enum HandError {
     /// Any other argument that is out of its documented range.
     InvalidArgument(String),
     /// A mesh over the documented size limits
-    /// ([`crate::hand::mesh::MAX_VERTICES`], [`crate::hand::mesh::MAX_TRIANGLES`]).
+    /// ([`crate::hand::model::mesh::MAX_VERTICES`], [`crate::hand::model::mesh::MAX_TRIANGLES`]).
     TooLarge(String),
 }
 

@@ -36,7 +36,7 @@ use std::collections::HashMap;
 use glam::{DVec3, Vec3};
 
 use crate::geom::Frame;
-use crate::hand::skeleton::{BONE_COUNT, BONE_START};
+use crate::hand::model::skeleton::{BONE_COUNT, BONE_START};
 use crate::hand::{Digit, Hand};
 
 /// A closed region of the skin (see the module docs).

@@ -5,8 +5,8 @@ use glam::{Mat4, Vec2, Vec3};
 
 use super::camera::View;
 use crate::geom::frame::Frame;
-use crate::hand::dof::{Axis, Joint, Pose, DOFS, DOF_COUNT};
-use crate::hand::skeleton::{Rig, BONE_COUNT, JOINT_COUNT};
+use crate::hand::model::dof::{Axis, Joint, Pose, DOFS, DOF_COUNT};
+use crate::hand::model::skeleton::{Rig, BONE_COUNT, JOINT_COUNT};
 use crate::hand::{Digit, Hand, JointId};
 
 /// A draggable joint: the DOFs it bends and where it sits.

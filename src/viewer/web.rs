@@ -20,7 +20,7 @@ use super::gl::{Ball, Frame, Renderer};
 use super::pose::{self, all_limits, handles, History, Kinematics, Tween};
 use super::scene::{self, Overlays, Pointer, Shown, OVERLAY_NAMES};
 use crate::api::{string_arg, JsHand, SharedHand};
-use crate::hand::dof::{Pose, DOFS, DOF_COUNT};
+use crate::hand::model::dof::{Pose, DOFS, DOF_COUNT};
 use crate::hand::Hand;
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -645,8 +645,8 @@ impl State {
                     let uv: Vec<f32> = self.stroke.iter().flat_map(|p| [p.x, p.y]).collect();
                     let added = self.shared.get_mut().add_palm_line(
                         &uv,
-                        crate::hand::deform::CREASE_WIDTH,
-                        crate::hand::deform::CREASE_DEPTH,
+                        crate::hand::facade::CREASE_WIDTH,
+                        crate::hand::facade::CREASE_DEPTH,
                     );
                     match added {
                         Ok(_) => self.record(None),
@@ -1369,7 +1369,7 @@ impl Viewer {
                 let n = if facing < 0.0 { -n } else { n };
                 let center = p + n * (BALL_RADIUS + BALL_GAP);
                 let id = hand
-                    .add_object(crate::hand::collide::Shape::Sphere {
+                    .add_object(crate::hand::stages::collide::Shape::Sphere {
                         center,
                         radius: BALL_RADIUS,
                     })

@@ -2,7 +2,7 @@
 //! `#[path]`).
 #![allow(dead_code)]
 
-use sweephand::hand::collide::Shape;
+use sweephand::hand::stages::collide::Shape;
 use sweephand::hand::{Hand, Side};
 
 /// The WebXR generic right hand, from `tests/fixtures/`.

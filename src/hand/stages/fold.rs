@@ -23,10 +23,10 @@
 
 use glam::Vec3;
 
-use super::binding::Bindings;
-use super::skeleton::{Digit, Rig, BONE_COUNT, BONE_START};
-use super::sweep::{Sweep, SweepTable};
 use crate::geom::Frame;
+use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, BONE_START};
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::sweep::{Sweep, SweepTable};
 
 /// How far short of the plane each side stops, metres.
 pub const GAP: f32 = 0.00015;
@@ -168,8 +168,8 @@ impl Folding {
                         }
                     }
                 }
-                let pos = t * (crate::hand::sweep::SAMPLES - 1) as f32;
-                let sample = (pos.floor() as usize).min(crate::hand::sweep::SAMPLES - 2);
+                let pos = t * (crate::hand::stages::sweep::SAMPLES - 1) as f32;
+                let sample = (pos.floor() as usize).min(crate::hand::stages::sweep::SAMPLES - 2);
                 out.joints.push(FoldJoint {
                     digit: s.digit,
                     joint: k,

@@ -37,14 +37,14 @@
 
 use glam::{Vec2, Vec3};
 
-use super::binding::Bindings;
-use super::dof::{self, Axis, Joint, Pose};
-use super::error::HandError;
-use super::fold::{soft_push, SOFT};
-use super::palm::Palm;
-use super::skeleton::Digit;
-use super::sweep::{Sweep, SweepTable, SAMPLES};
 use crate::geom::surface::SurfaceBasis;
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{self, Axis, Joint, Pose};
+use crate::hand::model::skeleton::Digit;
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::fold::{soft_push, SOFT};
+use crate::hand::stages::palm::Palm;
+use crate::hand::stages::sweep::{Sweep, SweepTable, SAMPLES};
 
 /// A finger whose MCP, PIP and DIP flexions add up to less than this cannot
 /// reach its palm (radians).
@@ -61,7 +61,7 @@ const EASE: f32 = 10.0 * std::f32::consts::PI / 180.0;
 /// A contact starts to push this far (metres) before its primitives touch.
 pub const MARGIN: f32 = 0.003;
 
-/// The palm planes cover `u` in `[0, PALM_U]` (see [`super::palm`]'s rows).
+/// The palm planes cover `u` in `[0, PALM_U]` (see [`crate::hand::stages::palm`]'s rows).
 pub const PALM_U: f32 = 0.8;
 
 /// Most contacts reported by one update; the rest are counted but dropped.

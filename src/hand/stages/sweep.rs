@@ -24,8 +24,8 @@
 
 use glam::{Mat3, Mat3A, Quat, Vec3, Vec3A};
 
-use super::skeleton::{Digit, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
 use crate::geom::{CubicBSpline, Frame, InterpolationMatrix, QuatCurve, QuatInterpolation};
+use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
 
 /// Samples per sweep in the frame table.
 pub const SAMPLES: usize = 256;

@@ -120,9 +120,9 @@ use json::accessor::{ComponentType, GenericComponentType, Type};
 use json::mesh::{Mode, Semantic};
 use json::validation::Checked;
 
-use super::error::HandError;
-use super::mesh::{check_size, Material, Mesh, SkinWeights};
-use super::skeleton::{Digit, JointId, RestJoints, Side, JOINT_COUNT};
+use crate::hand::error::HandError;
+use crate::hand::model::mesh::{check_size, Material, Mesh, SkinWeights};
+use crate::hand::model::skeleton::{Digit, JointId, RestJoints, Side, JOINT_COUNT};
 
 /// A hand read from a `.glb`, in world space (metres), in the skin's rest
 /// (bind) pose.

@@ -13,10 +13,10 @@
 
 use glam::{Mat3, Vec3};
 
-use super::dof::{Pose, DOF_COUNT};
-use super::error::HandError;
-use super::skeleton::{JointId, Rig, Side, BONE_COUNT, JOINT_COUNT};
 use crate::geom::Frame;
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{Pose, DOF_COUNT};
+use crate::hand::model::skeleton::{JointId, Rig, Side, BONE_COUNT, JOINT_COUNT};
 
 /// MediaPipe Hands' landmark order, as this rig's joints.
 pub const MEDIAPIPE: [JointId; 21] = {
@@ -36,7 +36,7 @@ pub type Tracked = [Option<Vec3>; JOINT_COUNT];
 /// rig's joints that both are tracked, plus wrist → MCP where the finger's
 /// CMC is not tracked (it carries the CMC's cupping).
 fn bones(tracked: &Tracked) -> Vec<(JointId, JointId)> {
-    use super::skeleton::Digit;
+    use crate::hand::model::skeleton::Digit;
     let mut out = Vec::new();
     for d in Digit::ALL {
         let js = d.joints();

@@ -6,11 +6,11 @@
 
 use glam::{Vec2, Vec3, Vec3A};
 
-use super::error::HandError;
-use super::skeleton::JOINT_COUNT;
+use crate::hand::error::HandError;
+use crate::hand::model::skeleton::JOINT_COUNT;
 
 /// Per-vertex skin weights from the input file (up to four influences),
-/// with joints numbered as [`super::skeleton::JointId`]. Used by the skinning
+/// with joints numbered as [`crate::hand::model::skeleton::JointId`]. Used by the skinning
 /// baselines; the sweep deformation does not need them.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SkinWeights {

@@ -95,8 +95,8 @@
 
 use glam::{Vec2, Vec3};
 
-use super::mesh::Mesh;
-use super::skeleton::{JointId, RestJoints, JOINT_COUNT};
+use crate::hand::model::mesh::Mesh;
+use crate::hand::model::skeleton::{JointId, RestJoints, JOINT_COUNT};
 
 /// Default target vertex count: the paper's resolution (7,524 vertices,
 /// 15,017 triangles).
@@ -1644,7 +1644,7 @@ mod tests {
             );
         }
         // Fingertips sit just inside the skin at the tip.
-        for d in super::super::skeleton::Digit::ALL {
+        for d in crate::hand::model::skeleton::Digit::ALL {
             let js = d.joints();
             let tip = j.get(js[js.len() - 1]);
             let dir = (tip - j.get(js[js.len() - 2])).normalize();
@@ -1696,7 +1696,7 @@ mod tests {
         let j = rest_joints();
         use JointId::*;
         let dir = |a: JointId, b: JointId| (j.get(b) - j.get(a)).normalize();
-        for d in super::super::skeleton::Digit::FINGERS {
+        for d in crate::hand::model::skeleton::Digit::FINGERS {
             let js = d.joints();
             for w in js.windows(3) {
                 let bend = dir(w[0], w[1]).angle_between(dir(w[1], w[2])).to_degrees();

@@ -19,11 +19,11 @@
 
 use glam::{Quat, Vec3};
 
-use super::binding::Bindings;
-use super::mesh::SkinWeights;
-use super::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
-use super::sweep::Sweep;
 use crate::geom::Frame;
+use crate::hand::model::mesh::SkinWeights;
+use crate::hand::model::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::sweep::Sweep;
 
 /// How a hand's skin follows its skeleton.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -193,7 +193,7 @@ impl RestJoints {
         self.positions[j.index()]
     }
 
-    /// Mirrors through x = 0, as [`super::Mesh::mirror_x`] does.
+    /// Mirrors through x = 0, as [`crate::hand::Mesh::mirror_x`] does.
     pub fn mirror_x(&mut self) {
         for p in &mut self.positions {
             p.x = -p.x;
@@ -213,9 +213,9 @@ impl RestJoints {
 
 use glam::Quat;
 
-use super::dof::{self, Axis, Joint, Pose, DOF_COUNT};
-use super::error::HandError;
 use crate::geom::Frame;
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{self, Axis, Joint, Pose, DOF_COUNT};
 
 /// Number of bones: three for the thumb, four for each finger.
 pub const BONE_COUNT: usize = 19;

@@ -52,13 +52,13 @@
 
 use glam::{Vec2, Vec3};
 
-use super::binding::Bindings;
-use super::dof::{self, Axis, Joint, Pose};
-use super::error::HandError;
-use super::mesh::Mesh;
-use super::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START};
 use crate::geom::surface::SurfaceBasis;
 use crate::geom::{BSplineSurface, Frame, SurfaceInterpolation};
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{self, Axis, Joint, Pose};
+use crate::hand::model::mesh::Mesh;
+use crate::hand::model::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START};
+use crate::hand::stages::binding::Bindings;
 
 /// Rows of the interpolation grid (wrist → MCP line).
 pub const ROWS: usize = 6;
@@ -97,7 +97,7 @@ pub const MAX_LINE_POINTS: usize = 256;
 /// How many default creases a palm has ([`default_creases`]).
 pub const CREASES: usize = 3;
 /// The most palm lines a hand holds (its default creases included), so that
-/// every state string [`super::state::encode`] writes fits its limit.
+/// every state string [`crate::hand::io::state::encode`] writes fits its limit.
 pub const MAX_LINES: usize = 15;
 
 /// A point on the skin: a triangle's corners and barycentric weights.

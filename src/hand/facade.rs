@@ -10,21 +10,19 @@
 
 use glam::Vec3;
 
-use super::binding::{self, Bindings};
-use super::collide::{Collisions, Contact, Object, Settings, Shape};
-use super::default_hand;
-use super::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
-use super::error::HandError;
-use super::fold::Folding;
-use super::gltf_import;
-use super::mesh::{compute_normals, Material, Mesh, WeldMap};
-use super::palm::{self, Palm, PalmLine};
-use super::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
-use super::skinning::{Method, Skinning};
-use super::sweep::Sweep;
 use crate::geom::Frame;
-
-mod fit;
+use crate::hand::baseline::skinning::{Method, Skinning};
+use crate::hand::error::HandError;
+use crate::hand::io::gltf_import;
+use crate::hand::model::default_hand;
+use crate::hand::model::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
+use crate::hand::model::mesh::{compute_normals, Material, Mesh, WeldMap};
+use crate::hand::model::skeleton::{Digit, RestJoints, Rig, Side, BONE_COUNT, JOINT_COUNT};
+use crate::hand::stages::binding::{self, Bindings};
+use crate::hand::stages::collide::{Collisions, Contact, Object, Settings, Shape};
+use crate::hand::stages::fold::Folding;
+use crate::hand::stages::palm::{self, Palm, PalmLine};
+use crate::hand::stages::sweep::Sweep;
 
 /// Switches of the deformation pipeline.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,10 +31,10 @@ pub struct Options {
     /// palm follows the sweeps alone and crushes as in the paper's Fig. 2(f).
     pub palm_surface: bool,
     /// Project skin that crosses a joint's cross-sectional plane back to its
-    /// side (default on; [`super::fold`]).
+    /// side (default on; [`crate::hand::stages::fold`]).
     pub fold_at_joints: bool,
     /// Push skin out of contacts and objects (default on;
-    /// [`super::collide`]). Off, contacts are still reported.
+    /// [`crate::hand::stages::collide`]). Off, contacts are still reported.
     pub resolve_collisions: bool,
 }
 
@@ -68,35 +66,35 @@ pub const CREASE_DEPTH: f32 = 0.0012;
 /// A posable hand.
 #[derive(Debug, Clone)]
 pub struct Hand {
-    rest: Mesh,
-    material: Material,
-    weld: WeldMap,
-    rig: Rig,
-    limits: [(f32, f32); DOF_COUNT],
-    angles: Pose,
-    sweeps: [Sweep; 5],
-    bindings: Bindings,
-    palm: Palm,
-    folding: Folding,
-    collisions: Collisions,
-    options: Options,
+    pub(crate) rest: Mesh,
+    pub(crate) material: Material,
+    pub(crate) weld: WeldMap,
+    pub(crate) rig: Rig,
+    pub(crate) limits: [(f32, f32); DOF_COUNT],
+    pub(crate) angles: Pose,
+    pub(crate) sweeps: [Sweep; 5],
+    pub(crate) bindings: Bindings,
+    pub(crate) palm: Palm,
+    pub(crate) folding: Folding,
+    pub(crate) collisions: Collisions,
+    pub(crate) options: Options,
     /// Sweeps (the paper) or a skinning baseline.
-    method: Method,
-    skinning: Skinning,
+    pub(crate) method: Method,
+    pub(crate) skinning: Skinning,
     /// Ids of the default creases this hand was made with (still there
     /// unless removed).
-    creases: Vec<u32>,
+    pub(crate) creases: Vec<u32>,
     /// Presets already fitted to this hand, in the order of `PRESET_NAMES`.
-    fitted: [Option<Pose>; PRESET_NAMES.len()],
+    pub(crate) fitted: [Option<Pose>; PRESET_NAMES.len()],
     // Per-update state and output buffers, allocated once.
-    frames: [Frame; BONE_COUNT],
-    joints: [Vec3; JOINT_COUNT],
-    keys: Vec<Frame>,
-    deformed: Vec<Vec3>,
-    scratch: Vec<glam::Vec3A>,
-    positions: Vec<f32>,
-    normals: Vec<f32>,
-    joint_positions: Vec<f32>,
+    pub(crate) frames: [Frame; BONE_COUNT],
+    pub(crate) joints: [Vec3; JOINT_COUNT],
+    pub(crate) keys: Vec<Frame>,
+    pub(crate) deformed: Vec<Vec3>,
+    pub(crate) scratch: Vec<glam::Vec3A>,
+    pub(crate) positions: Vec<f32>,
+    pub(crate) normals: Vec<f32>,
+    pub(crate) joint_positions: Vec<f32>,
 }
 
 impl Hand {
@@ -278,7 +276,7 @@ impl Hand {
     }
 
     /// Posed joint centres after the last update, 25 × (x, y, z) in the
-    /// order of [`super::JointId`].
+    /// order of [`crate::hand::JointId`].
     #[must_use]
     pub fn joint_positions(&self) -> &[f32] {
         &self.joint_positions
@@ -290,11 +288,11 @@ impl Hand {
         &self.frames
     }
 
-    /// The posed hand as a glTF 2.0 binary (see [`super::gltf_export`]);
+    /// The posed hand as a glTF 2.0 binary (see [`crate::hand::io::gltf_export`]);
     /// `skinned` adds a skeleton and weights.
     #[must_use]
     pub fn to_glb(&self, skinned: bool) -> Vec<u8> {
-        super::gltf_export::export_glb(self, skinned)
+        crate::hand::io::gltf_export::export_glb(self, skinned)
     }
 
     /// Every DOF name, in a fixed order.
@@ -571,7 +569,7 @@ impl Hand {
     }
 
     /// Fits the DOFs (within their limits) to MediaPipe Hands' 21 world
-    /// landmarks, x, y, z each (see [`super::track`]). `side` is the hand
+    /// landmarks, x, y, z each (see [`crate::hand::io::track`]). `side` is the hand
     /// the landmarks are of (this hand's when `None`); the other side's are
     /// mirrored. The descent starts from the current angles, so a stream of
     /// frames stays continuous. The hand is unchanged on error.
@@ -580,7 +578,7 @@ impl Hand {
         points: &[f32],
         side: Option<Side>,
     ) -> Result<(), HandError> {
-        let tracked = super::track::from_landmarks(points)?;
+        let tracked = crate::hand::io::track::from_landmarks(points)?;
         self.fit_tracked(&tracked, side)
     }
 
@@ -591,16 +589,16 @@ impl Hand {
         data: &[f32],
         side: Option<Side>,
     ) -> Result<(), HandError> {
-        let tracked = super::track::from_xr_joints(data)?;
+        let tracked = crate::hand::io::track::from_xr_joints(data)?;
         self.fit_tracked(&tracked, side)
     }
 
     fn fit_tracked(
         &mut self,
-        tracked: &super::track::Tracked,
+        tracked: &crate::hand::io::track::Tracked,
         side: Option<Side>,
     ) -> Result<(), HandError> {
-        self.angles = super::track::fit(
+        self.angles = crate::hand::io::track::fit(
             &self.rig,
             &self.limits,
             tracked,
@@ -611,7 +609,7 @@ impl Hand {
     }
 
     /// The pose and palm lines as a short URL-safe string (see
-    /// [`super::state`]); [`Hand::decode_state`] restores it.
+    /// [`crate::hand::io::state`]); [`Hand::decode_state`] restores it.
     #[must_use]
     pub fn encode_state(&self) -> String {
         let lines = self.palm.lines();
@@ -623,13 +621,13 @@ impl Hand {
         let others = lines
             .iter()
             .filter(|l| !(creases && self.creases.contains(&l.id)))
-            .map(|l| super::state::LineState {
+            .map(|l| crate::hand::io::state::LineState {
                 points: l.points.clone(),
                 width: l.width,
                 depth: l.depth,
             })
             .collect();
-        super::state::encode(&super::state::State {
+        crate::hand::io::state::encode(&crate::hand::io::state::State {
             pose: self.angles,
             creases,
             lines: others,
@@ -640,7 +638,7 @@ impl Hand {
     /// (angles within their quantisation step, clamped to this hand's
     /// limits; strokes within 1/4095 in `u` and `v`). Garbage, a truncated
     /// or damaged string, a newer version or a string over
-    /// [`super::state::MAX_CHARS`] is an error naming the problem, and the
+    /// [`crate::hand::io::state::MAX_CHARS`] is an error naming the problem, and the
     /// hand is left as it was. Takes effect at the next update.
     pub fn decode_state(&mut self, s: &str) -> Result<(), HandError> {
         let state = Self::read_state(s)?;
@@ -668,8 +666,8 @@ impl Hand {
     }
 
     /// A state string decoded and checked against what a palm holds.
-    fn read_state(s: &str) -> Result<super::state::State, HandError> {
-        let state = super::state::decode(s)?;
+    fn read_state(s: &str) -> Result<crate::hand::io::state::State, HandError> {
+        let state = crate::hand::io::state::decode(s)?;
         let lines = state.lines.len() + if state.creases { palm::CREASES } else { 0 };
         if lines > palm::MAX_LINES {
             return Err(HandError::InvalidArgument(format!(
@@ -845,7 +843,7 @@ fn check_is_hand(mesh: &Mesh, bindings: &Bindings, sweeps: &[Sweep; 5]) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hand::synthetic;
+    use crate::hand::model::synthetic;
 
     fn hand() -> Hand {
         let j = synthetic::joints();
@@ -928,7 +926,7 @@ mod tests {
             h.set_angle("index.mcp.abd", 0.3).unwrap();
             h.update();
             let tip2 = Vec3::from_slice(&h.joint_positions()[3 * 9..]);
-            let thumb_side = (h.rig().rest_joints.get(super::super::JointId::ThumbCmc)
+            let thumb_side = (h.rig().rest_joints.get(crate::hand::JointId::ThumbCmc)
                 - h.rig().hand.origin)
                 .dot(h.rig().hand.x_axis())
                 .signum();

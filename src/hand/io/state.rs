@@ -5,7 +5,7 @@
 //! - `0`: the version, 1;
 //! - `1`: flags: bit 0, lines follow; bit 1, the default creases are among
 //!   the lines (they are not spelled out); other bits are zero;
-//! - `2..38`: the 24 DOFs in the order of [`super::dof::DOFS`], 12 bits each,
+//! - `2..38`: the 24 DOFs in the order of [`crate::hand::model::dof::DOFS`], 12 bits each,
 //!   big-endian bit order: `q / 4095` across the DOF's limits widened by
 //!   [`WIDEN_DEG`] on each side;
 //! - if bit 0: a line count (one byte), then per line its width and depth
@@ -18,9 +18,9 @@
 
 use glam::Vec2;
 
-use super::dof::{Pose, DOFS, DOF_COUNT};
-use super::error::HandError;
-use super::palm::{MAX_LINE_DEPTH, MAX_LINE_WIDTH};
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{Pose, DOFS, DOF_COUNT};
+use crate::hand::stages::palm::{MAX_LINE_DEPTH, MAX_LINE_WIDTH};
 
 /// The version this build writes (and the newest it reads).
 pub const VERSION: u8 = 1;

@@ -8,9 +8,9 @@
 //! Each is a bisection on the scale, using the hand's own collision
 //! primitives.
 
-use super::Hand;
-use crate::hand::dof::{self, Axis, Joint, Pose};
-use crate::hand::skeleton::Digit;
+use crate::hand::model::dof::{self, Axis, Joint, Pose};
+use crate::hand::model::skeleton::Digit;
+use crate::hand::Hand;
 
 /// How far (metres) the primitives of a fitted contact overlap.
 pub const PRESS: f32 = 0.001;
@@ -93,7 +93,7 @@ impl Hand {
 
     /// How deep `digit`'s distal phalanx (its tip) presses into the palm
     /// in the last update (see
-    /// [`crate::hand::collide::Collisions::palm_press`]).
+    /// [`crate::hand::stages::collide::Collisions::palm_press`]).
     fn palm_depth(&self, digit: Digit) -> f32 {
         let s = &self.sweeps[digit.index()];
         let dip = s.joint_param(digit.joints().len() - 2);
@@ -249,7 +249,7 @@ impl Hand {
     /// moves from open toward opposition, each stopping where it first
     /// presses [`PRESS`] into the object. A digit that never reaches it
     /// ends fully closed. Other angles are kept. Returns the pose.
-    pub(super) fn grasp_pose(&self, id: u32) -> Result<Pose, crate::hand::HandError> {
+    pub(crate) fn grasp_pose(&self, id: u32) -> Result<Pose, crate::hand::HandError> {
         let shape = self.collisions.object(id)?.shape;
         let mut w = self.clone();
         let base = self.angles;
@@ -300,7 +300,7 @@ impl Hand {
     }
 
     /// Finishes a preset's angles for this hand (see the module docs).
-    pub(super) fn fit_preset(&self, name: &str, table: Pose) -> Pose {
+    pub(crate) fn fit_preset(&self, name: &str, table: Pose) -> Pose {
         let curled = |d: Digit| {
             dof::find(d, Joint::Pip, Axis::Flex).is_some_and(|i| table[i] > 70f32.to_radians())
         };

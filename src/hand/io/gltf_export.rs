@@ -6,16 +6,16 @@
 //! skeleton (WebXR joint names, rooted at the wrist), posed as the hand is,
 //! with that pose as the bind pose, and four joint weights a vertex derived
 //! from the sweep binding (the LBS/DQS baselines' weights,
-//! [`super::skinning::derived_weights`]: each sweep weight goes to the bone
+//! [`crate::hand::baseline::skinning::derived_weights`]: each sweep weight goes to the bone
 //! its `t` falls on, blended smoothly across joints, the four largest kept
 //! and normalised). Blender or three.js can then keep posing it with linear
 //! blend skinning.
 
 use glam::{Mat4, Vec3};
 
-use super::deform::Hand;
-use super::skeleton::{Digit, JointId, BONE_START, JOINT_COUNT};
 use crate::geom::Frame;
+use crate::hand::facade::Hand;
+use crate::hand::model::skeleton::{Digit, JointId, BONE_START, JOINT_COUNT};
 
 /// A little-endian byte buffer of bufferViews, each 4-byte aligned.
 struct Bin {
@@ -82,7 +82,11 @@ fn parent(j: JointId) -> Option<JointId> {
 
 /// Four joints and weights a vertex (see the module docs), flat.
 fn skin_weights(hand: &Hand) -> (Vec<u8>, Vec<f32>) {
-    let w = super::skinning::derived_weights(hand.bindings(), hand.sweeps(), hand.vertex_count());
+    let w = crate::hand::baseline::skinning::derived_weights(
+        hand.bindings(),
+        hand.sweeps(),
+        hand.vertex_count(),
+    );
     (
         w.joints.iter().flatten().copied().collect(),
         w.weights.iter().flatten().copied().collect(),

@@ -4,8 +4,8 @@
 
 use glam::Vec3;
 
-use super::mesh::Mesh;
-use super::skeleton::{JointId, RestJoints, JOINT_COUNT};
+use crate::hand::model::mesh::Mesh;
+use crate::hand::model::skeleton::{JointId, RestJoints, JOINT_COUNT};
 
 /// A right hand: wrist at the origin, fingers +Y, palm toward +Z, thumb +X.
 pub fn joints() -> RestJoints {

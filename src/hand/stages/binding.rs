@@ -34,8 +34,8 @@
 
 use glam::{Mat3, Vec3};
 
-use super::skeleton::Digit;
-use super::sweep::{Sweep, SweepTable, SAMPLES};
+use crate::hand::model::skeleton::Digit;
+use crate::hand::stages::sweep::{Sweep, SweepTable, SAMPLES};
 
 /// Coarse step of the plane search, in samples.
 const COARSE: usize = 8;

@@ -31,7 +31,7 @@
 //! A hand whose modelled rest pose lies outside a limit gets that limit
 //! widened to include it, so that the `rest` preset is always reachable.
 
-use super::skeleton::Digit;
+use crate::hand::model::skeleton::Digit;
 
 /// The joint a DOF belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

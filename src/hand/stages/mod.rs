@@ -1,0 +1,19 @@
+//! The paper's stages, in the order an update runs them. Each reads the
+//! posed skeleton ([`crate::hand::pipeline::Posed`]) and writes into
+//! buffers its caller owns.
+//!
+//! - [`sweep`]: the five control sweeps (§Control Sweeps).
+//! - [`binding`]: binding vertices to sweeps, Eq. (1), and blending
+//!   (§Binding the Mesh Vertices, §Blending Sweeps).
+//! - [`palm`]: the palm-control surface, Eq. (2), and palm lines (§Palm
+//!   Deformation, §Palm Lines).
+//! - [`fold`]: removing self-intersections at bending joints (§Folding at
+//!   Joints).
+//! - [`collide`]: collision primitives, contacts, objects and the response
+//!   (§Collision among Fingers, Thumb and Palm).
+
+pub mod binding;
+pub mod collide;
+pub mod fold;
+pub mod palm;
+pub mod sweep;
