@@ -10,6 +10,7 @@ use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::model::mesh::{compute_normals, WeldMap};
 use sweephand::hand::model::skeleton::{BONE_COUNT, JOINT_COUNT};
 use sweephand::hand::stages::binding;
+use sweephand::hand::stages::collide::Response;
 use sweephand::hand::{Hand, Side};
 
 fn hand_at_fist(resolution: u32) -> Hand {
@@ -29,38 +30,37 @@ fn stages(c: &mut Criterion) {
     g.bench_function("skeleton", |b| {
         b.iter(|| rig.pose(&angles, &mut frames, &mut joints))
     });
-    rig.pose(&angles, &mut frames, &mut joints);
-    let mut sweeps = h.sweeps().clone();
-    let mut keys = Vec::with_capacity(12);
-    g.bench_function("sweep rebuild (5 sweeps, tabulated)", |b| {
-        b.iter(|| {
-            for s in &mut sweeps {
-                s.update(&rig, &frames, &joints, &mut keys);
-            }
-        })
+    let mut posed = h.posed().clone();
+    g.bench_function("skeleton and sweep rebuild (5 sweeps, tabulated)", |b| {
+        b.iter(|| posed.pose(&rig, &angles))
     });
     let mut out = h.deformed().to_vec();
     g.bench_function("vertex reconstruction and blending (Eq. 1)", |b| {
-        b.iter(|| binding::reconstruct(h.bindings(), &sweeps, &mut out))
+        b.iter(|| binding::reconstruct(h.bindings(), &posed, &mut out))
     });
     let mut palm = h.palm().clone();
     g.bench_function("palm surface and palm vertices (Eq. 2, lines)", |b| {
-        b.iter(|| palm.update(&angles, &frames, &rig.hand, &mut out))
+        b.iter(|| palm.update(&posed, &mut out))
     });
     let mut folding = h.folding().clone();
     g.bench_function("folding at joints", |b| {
         b.iter_batched_ref(
             || out.clone(),
-            |p| folding.apply(&rig, &frames, &sweeps, p),
+            |p| folding.apply(&posed, p),
             BatchSize::SmallInput,
         )
     });
     let mut col = h.collisions().clone();
+    let mut response = Response::new(&col, out.len());
     g.bench_function("collision detection", |b| {
-        b.iter(|| col.detect(&angles, &sweeps, &palm, true))
+        b.iter(|| col.detect(&posed, &palm, Some(&mut response)))
     });
     g.bench_function("collision response", |b| {
-        b.iter_batched_ref(|| out.clone(), |p| col.respond(p), BatchSize::SmallInput)
+        b.iter_batched_ref(
+            || out.clone(),
+            |p| response.apply(&col, p),
+            BatchSize::SmallInput,
+        )
     });
     let weld = WeldMap::new(&h.rest_mesh().positions);
     let mut scratch = vec![glam::Vec3A::ZERO; out.len()];

@@ -7,6 +7,8 @@
 mod hands;
 use std::time::Instant;
 
+use sweephand::hand::stages::collide::Response;
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -48,15 +50,14 @@ fn main() {
         h.set_option("foldAtJoints", 1.0).unwrap();
         // Each stage alone, on copies, from the skin as the update left it.
         h.update();
-        let (angles, sweeps, palm) = (*h.angles(), h.sweeps().clone(), h.palm().clone());
+        let (posed, palm) = (h.posed().clone(), h.palm().clone());
         let mut folding = h.folding().clone();
         let mut pos = h.deformed().to_vec();
-        let fold = time(runs, || {
-            folding.apply(h.rig(), h.bone_frames(), &sweeps, &mut pos)
-        });
+        let fold = time(runs, || folding.apply(&posed, &mut pos));
         let mut c = h.collisions().clone();
-        let detect = time(runs, || c.detect(&angles, &sweeps, &palm, true));
-        let respond = time(runs, || c.respond(&mut pos));
+        let mut response = Response::new(&c, pos.len());
+        let detect = time(runs, || c.detect(&posed, &palm, Some(&mut response)));
+        let respond = time(runs, || response.apply(&c, &mut pos));
         println!(
             "{pose:>6}: update {all:.0} µs (with folding and response off {neither:.0}); \
              folding {fold:.0} µs, detection {detect:.0} µs, response {respond:.0} µs; {} contacts",

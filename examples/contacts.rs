@@ -23,7 +23,7 @@ fn main() {
             "{preset}: {} contacts, fold moved {}, response moved {}: {:?}",
             h.contacts().len(),
             h.folding().moved(),
-            h.collisions().moved(),
+            h.pipeline().moved(),
             pairs
         );
     }

@@ -1,6 +1,7 @@
 //! The deformation core on real hands: the default hand and the WebXR hand.
 
 use glam::Vec3;
+use sweephand::hand::model::default_hand;
 use sweephand::hand::model::dof::DOFS;
 use sweephand::hand::{Digit, Hand, JointId, Side};
 
@@ -199,6 +200,40 @@ fn sides_are_right_or_found_from_the_geometry() {
     assert_eq!(h[1].1.side(), Side::Left);
     // The WebXR file's joint names carry no side: it is found from the thumb.
     assert_eq!(h[2].1.side(), Side::Right);
+}
+
+#[test]
+fn a_mirrored_mesh_is_found_to_be_a_left_hand() {
+    let (mut mesh, mut joints) = default_hand::generate(3000);
+    mesh.mirror_x();
+    joints.mirror_x();
+    assert_eq!(
+        Hand::from_mesh(mesh, joints, None).unwrap().side(),
+        Side::Left
+    );
+}
+
+#[test]
+fn abduction_spreads_the_index_toward_the_thumb_on_either_side() {
+    for (name, mut h) in hands() {
+        let across = h.rig().hand.x_axis();
+        let thumb_side = (h.rig().rest_joints.get(JointId::ThumbCmc) - h.rig().hand.origin)
+            .dot(across)
+            .signum();
+        let tip = JointId::IndexTip.index();
+        h.set_preset("flat").unwrap();
+        h.set_angle("index.mcp.abd", 0.3).unwrap();
+        h.update();
+        let spread = v3(h.joint_positions(), tip);
+        h.set_angle("index.mcp.abd", 0.0).unwrap();
+        h.update();
+        let straight = v3(h.joint_positions(), tip);
+        assert!(
+            (spread - straight).dot(across) * thumb_side > 0.005,
+            "{name}: the index tip moved {} across the hand",
+            spread - straight
+        );
+    }
 }
 
 #[test]

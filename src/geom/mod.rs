@@ -4,10 +4,12 @@
 //!   parametrisation, evaluation, derivatives and closest-point queries.
 //! - [`quat_curve`]: unit-quaternion curves through key orientations.
 //! - [`frame`]: rigid frames (rotation + origin).
+//! - [`shape`]: simple solids by their signed distance.
 
 pub mod bspline;
 pub mod frame;
 pub mod quat_curve;
+pub mod shape;
 pub mod surface;
 
 pub use bspline::{CubicBSpline, InterpolationMatrix};

@@ -18,6 +18,7 @@ pub mod facade;
 pub mod fit;
 pub mod io;
 pub mod model;
+pub mod pipeline;
 pub mod stages;
 
 pub use error::HandError;

@@ -22,6 +22,7 @@ use glam::{Quat, Vec3};
 use crate::geom::Frame;
 use crate::hand::model::mesh::SkinWeights;
 use crate::hand::model::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START, JOINT_COUNT};
+use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::sweep::Sweep;
 
@@ -166,6 +167,8 @@ pub struct Skinning {
     from_file: bool,
     /// Per canonical joint: rotation and translation from rest to posed.
     motions: [(Quat, Vec3); JOINT_COUNT],
+    /// The rig's rest bone frames, which the motions start from.
+    rest_frames: [Frame; BONE_COUNT],
     duals: [DualQuat; JOINT_COUNT],
 }
 
@@ -177,6 +180,7 @@ impl Skinning {
         file: Option<&SkinWeights>,
         bindings: &Bindings,
         sweeps: &[Sweep; 5],
+        rig: &Rig,
         n: usize,
     ) -> Skinning {
         let usable = file.filter(|w| w.joints.len() == n && w.weights.len() == n);
@@ -188,6 +192,7 @@ impl Skinning {
             weights,
             from_file,
             motions: [(Quat::IDENTITY, Vec3::ZERO); JOINT_COUNT],
+            rest_frames: rig.rest_frames,
             duals: [DualQuat::new(Quat::IDENTITY, Vec3::ZERO); JOINT_COUNT],
         }
     }
@@ -205,12 +210,12 @@ impl Skinning {
     }
 
     /// Takes the posed bone frames: each joint's motion from rest.
-    pub fn pose(&mut self, rig: &Rig, frames: &[Frame; BONE_COUNT]) {
+    pub fn pose(&mut self, posed: &Posed) {
         for j in JointId::ALL {
             let m = match bone_of(j) {
                 None => (Quat::IDENTITY, Vec3::ZERO),
                 Some(b) => {
-                    let (rest, posed) = (&rig.rest_frames[b], &frames[b]);
+                    let (rest, posed) = (&self.rest_frames[b], &posed.frames[b]);
                     let r = (posed.rotation * rest.rotation.inverse()).normalize();
                     (r, posed.origin - r * rest.origin)
                 }

@@ -6,11 +6,17 @@
 //! palm, the thumb of a fist until it presses onto the fingers, and for a
 //! pinch the thumb and index together until their tips press on each other.
 //! Each is a bisection on the scale, using the hand's own collision
-//! primitives.
+//! primitives. A fit poses its own copy of the skeleton ([`Posed`]) and
+//! reads the hand's stages without changing them.
 
-use crate::hand::model::dof::{self, Axis, Joint, Pose};
-use crate::hand::model::skeleton::Digit;
-use crate::hand::Hand;
+use glam::Vec3;
+
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{self, Axis, Joint, Pose, DOF_COUNT};
+use crate::hand::model::skeleton::{Digit, Rig};
+use crate::hand::pipeline::{Pipeline, Posed};
+use crate::hand::stages::binding;
+use crate::hand::stages::palm::Palm;
 
 /// How far (metres) the primitives of a fitted contact overlap.
 pub const PRESS: f32 = 0.001;
@@ -69,7 +75,31 @@ fn first_press(mut presses: impl FnMut(f32) -> bool) -> f32 {
     hi
 }
 
-impl Hand {
+/// A hand's skeleton posed for fitting, beside the hand's own stages.
+pub(crate) struct Fitter<'a> {
+    rig: &'a Rig,
+    limits: &'a [(f32, f32); DOF_COUNT],
+    stages: &'a Pipeline,
+    posed: Posed,
+}
+
+impl<'a> Fitter<'a> {
+    /// A fitter of the hand with this rig, limits and stages, starting from
+    /// its skeleton `posed`.
+    pub(crate) fn new(
+        rig: &'a Rig,
+        limits: &'a [(f32, f32); DOF_COUNT],
+        stages: &'a Pipeline,
+        posed: &Posed,
+    ) -> Fitter<'a> {
+        Fitter {
+            rig,
+            limits,
+            stages,
+            posed: posed.clone(),
+        }
+    }
+
     /// `base` with the thumb's [`THUMB_AXES`] set to `degrees` (clamped).
     fn thumb_pose(&self, base: &Pose, degrees: [f32; 5]) -> Pose {
         let mut p = *base;
@@ -85,19 +115,36 @@ impl Hand {
     /// Poses the skeleton and the sweeps only (no skin): enough for the
     /// collision spheres.
     fn pose_sweeps(&mut self, pose: &Pose) {
-        self.rig.pose(pose, &mut self.frames, &mut self.joints);
-        for s in &mut self.sweeps {
-            s.update(&self.rig, &self.frames, &self.joints, &mut self.keys);
-        }
+        self.posed.pose(self.rig, pose);
     }
 
-    /// How deep `digit`'s distal phalanx (its tip) presses into the palm
-    /// in the last update (see
+    /// Poses the skeleton, the sweeps' skin and the palm surface (`palm`,
+    /// the hand's own copied, and `skin`, scratch), then tells how deep each
+    /// of `digits`' distal phalanges (its tip) presses into the palm (see
     /// [`crate::hand::stages::collide::Collisions::palm_press`]).
-    fn palm_depth(&self, digit: Digit) -> f32 {
-        let s = &self.sweeps[digit.index()];
-        let dip = s.joint_param(digit.joints().len() - 2);
-        self.collisions.palm_press(digit, dip)
+    fn palm_depths(
+        &mut self,
+        pose: &Pose,
+        palm: &mut Palm,
+        skin: &mut [Vec3],
+        digits: &[Digit],
+        out: &mut [f32],
+    ) {
+        self.posed.pose(self.rig, pose);
+        binding::reconstruct(&self.stages.bindings, &self.posed, skin);
+        if self.stages.options.palm_surface {
+            palm.update(&self.posed, skin);
+        } else {
+            palm.track(skin);
+        }
+        for (o, &digit) in out.iter_mut().zip(digits) {
+            let s = &self.posed.sweeps[digit.index()];
+            let dip = s.joint_param(digit.joints().len() - 2);
+            *o = self
+                .stages
+                .collisions
+                .palm_press(digit, dip, &self.posed.sweeps, palm);
+        }
     }
 
     fn scaled(&self, base: &Pose, curls: &[Curl], s: &[f32]) -> Pose {
@@ -117,22 +164,23 @@ impl Hand {
     fn bisect(&mut self, base: &Pose, curls: &[Curl]) -> Pose {
         let mut lo: Vec<f32> = curls.iter().map(|c| c.lo).collect();
         let mut hi: Vec<f32> = curls.iter().map(|c| c.hi).collect();
+        let mut palm = self.stages.palm.clone();
+        let mut skin = vec![Vec3::ZERO; self.stages.bindings.primary.len()];
+        let digits: Vec<Digit> = curls.iter().map(|c| c.digit).collect();
+        let mut depths = vec![0.0; curls.len()];
         // A finger that does not reach the palm fully closed closes as far
         // as it can (its depth need not grow steadily as it closes: a tip
         // can slide past a plane's disc, so the bisection alone would not
         // tell).
-        self.angles = self.scaled(base, curls, &hi);
-        self.update();
-        let reaches: Vec<bool> = curls
-            .iter()
-            .map(|c| self.palm_depth(c.digit) >= PRESS)
-            .collect();
+        let closed = self.scaled(base, curls, &hi);
+        self.palm_depths(&closed, &mut palm, &mut skin, &digits, &mut depths);
+        let reaches: Vec<bool> = depths.iter().map(|&d| d >= PRESS).collect();
         for _ in 0..STEPS {
             let mid: Vec<f32> = lo.iter().zip(&hi).map(|(a, b)| 0.5 * (a + b)).collect();
-            self.angles = self.scaled(base, curls, &mid);
-            self.update();
-            for (k, c) in curls.iter().enumerate() {
-                if self.palm_depth(c.digit) >= PRESS {
+            let pose = self.scaled(base, curls, &mid);
+            self.palm_depths(&pose, &mut palm, &mut skin, &digits, &mut depths);
+            for k in 0..curls.len() {
+                if depths[k] >= PRESS {
                     hi[k] = mid[k];
                 } else {
                     lo[k] = mid[k];
@@ -150,8 +198,8 @@ impl Hand {
     /// Coordinate descent on `dofs` from `base`, minimising `gap(hand)²`
     /// (metres, evaluated on the posed sweeps) plus a pull toward `base`:
     /// a millimetre of gap weighs as much as 10° of drift.
-    fn descend(&mut self, base: &Pose, dofs: &[usize], gap: &dyn Fn(&Hand) -> f32) -> Pose {
-        let cost = |h: &mut Hand, pose: &Pose| {
+    fn descend(&mut self, base: &Pose, dofs: &[usize], gap: &dyn Fn(&Fitter) -> f32) -> Pose {
+        let cost = |h: &mut Fitter, pose: &Pose| {
             h.pose_sweeps(pose);
             let drift: f32 = dofs
                 .iter()
@@ -188,19 +236,20 @@ impl Hand {
     /// overlap by [`PRESS`], moving the thumb's CMC, MCP and IP and the
     /// index's flexions as little as it can.
     fn close_pinch(&mut self, base: &Pose) -> Pose {
-        let thumb = self.collisions.digit_spheres(Digit::Thumb);
-        let index = self.collisions.digit_spheres(Digit::Index);
+        let collisions = &self.stages.collisions;
+        let thumb = collisions.digit_spheres(Digit::Thumb);
+        let index = collisions.digit_spheres(Digit::Index);
         if thumb.is_empty() || index.is_empty() {
             return *base;
         }
         let (ti, ii) = (thumb.end - 1, index.end - 1);
-        let spheres = self.collisions.spheres();
+        let spheres = collisions.spheres();
         let target = spheres[ti].radius + spheres[ii].radius - PRESS;
         let mut dofs = thumb_dofs();
         dofs.extend(flex_dofs(Digit::Index));
-        self.descend(base, &dofs, &|h: &Hand| {
-            (h.collisions.centre_on(ti, &h.sweeps) - h.collisions.centre_on(ii, &h.sweeps)).length()
-                - target
+        self.descend(base, &dofs, &|h: &Fitter| {
+            let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
+            (c.centre_on(ti, sweeps) - c.centre_on(ii, sweeps)).length() - target
         })
     }
 
@@ -218,11 +267,11 @@ impl Hand {
             [-60.0, 5.0, 0.0, 0.0, 0.0],
         ];
         let fingers = Digit::FINGERS;
-        let depth = |h: &mut Hand, pose: &Pose| {
+        let depth = |h: &mut Fitter, pose: &Pose| {
             h.pose_sweeps(pose);
-            h.collisions
-                .depth_between(Digit::Thumb, &fingers, &h.sweeps)
-                .max(h.collisions.depth_in_rest_palm(Digit::Thumb, &h.sweeps))
+            let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
+            c.depth_between(Digit::Thumb, &fingers, sweeps)
+                .max(c.depth_in_rest_palm(Digit::Thumb, sweeps))
         };
         if depth(self, base) < PRESS {
             return *base;
@@ -249,18 +298,13 @@ impl Hand {
     /// moves from open toward opposition, each stopping where it first
     /// presses [`PRESS`] into the object. A digit that never reaches it
     /// ends fully closed. Other angles are kept. Returns the pose.
-    pub(crate) fn grasp_pose(&self, id: u32) -> Result<Pose, crate::hand::HandError> {
-        let shape = self.collisions.object(id)?.shape;
-        let mut w = self.clone();
-        let base = self.angles;
-        let depth = |h: &mut Hand, pose: &Pose, d: Digit| {
+    pub(crate) fn grasp_pose(&mut self, id: u32, base: Pose) -> Result<Pose, HandError> {
+        let shape = self.stages.collisions.object(id)?.shape;
+        let depth = |h: &mut Fitter, pose: &Pose, d: Digit| {
             h.pose_sweeps(pose);
-            h.collisions
-                .digit_spheres(d)
-                .map(|i| {
-                    let c = h.collisions.centre_on(i, &h.sweeps);
-                    h.collisions.spheres()[i].radius - shape.distance(c).0
-                })
+            let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
+            c.digit_spheres(d)
+                .map(|i| c.spheres()[i].radius - shape.distance(c.centre_on(i, sweeps)).0)
                 .fold(f32::NEG_INFINITY, f32::max)
         };
         let mut pose = base;
@@ -287,12 +331,12 @@ impl Hand {
                 }
                 p
             };
-            let s = if depth(&mut w, &at(0.0), d) >= PRESS {
+            let s = if depth(self, &at(0.0), d) >= PRESS {
                 0.0
-            } else if depth(&mut w, &at(1.0), d) < PRESS {
+            } else if depth(self, &at(1.0), d) < PRESS {
                 1.0
             } else {
-                first_press(|s| depth(&mut w, &at(s), d) >= PRESS)
+                first_press(|s| depth(self, &at(s), d) >= PRESS)
             };
             pose = at(s);
         }
@@ -300,7 +344,7 @@ impl Hand {
     }
 
     /// Finishes a preset's angles for this hand (see the module docs).
-    pub(crate) fn fit_preset(&self, name: &str, table: Pose) -> Pose {
+    pub(crate) fn fit_preset(&mut self, name: &str, table: Pose) -> Pose {
         let curled = |d: Digit| {
             dof::find(d, Joint::Pip, Axis::Flex).is_some_and(|i| table[i] > 70f32.to_radians())
         };
@@ -310,10 +354,6 @@ impl Hand {
         if fingers.is_empty() && !pinch {
             return table;
         }
-        let mut w = self.clone();
-        w.options.fold_at_joints = false;
-        w.options.resolve_collisions = false;
-        w.collisions.clear_objects();
         let mut pose = table;
         if !fingers.is_empty() {
             let curls: Vec<Curl> = fingers
@@ -325,13 +365,13 @@ impl Hand {
                     hi: 1.35,
                 })
                 .collect();
-            pose = w.bisect(&pose, &curls);
+            pose = self.bisect(&pose, &curls);
         }
         if thumb_over {
-            pose = w.lay_thumb(&pose);
+            pose = self.lay_thumb(&pose);
         }
         if pinch {
-            pose = w.close_pinch(&pose);
+            pose = self.close_pinch(&pose);
         }
         pose
     }

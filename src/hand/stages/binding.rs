@@ -35,6 +35,7 @@
 use glam::{Mat3, Vec3};
 
 use crate::hand::model::skeleton::Digit;
+use crate::hand::pipeline::Posed;
 use crate::hand::stages::sweep::{Sweep, SweepTable, SAMPLES};
 
 /// Coarse step of the plane search, in samples.
@@ -343,8 +344,8 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
 
 /// Rebuilds every vertex from the posed sweeps by Eq. (1) and blends:
 /// `V' = Σ wₖ (R(tₖ) localₖ + T(tₖ))`. Allocates nothing.
-pub fn reconstruct(bindings: &Bindings, sweeps: &[Sweep; 5], out: &mut [Vec3]) {
-    let tables = [0, 1, 2, 3, 4].map(|k| &sweeps[k].table);
+pub fn reconstruct(bindings: &Bindings, posed: &Posed, out: &mut [Vec3]) {
+    let tables = [0, 1, 2, 3, 4].map(|k| &posed.sweeps[k].table);
     for (o, w) in out.iter_mut().zip(bindings.offsets.windows(2)) {
         let mut acc = glam::Vec3A::ZERO;
         for b in &bindings.items[w[0] as usize..w[1] as usize] {

@@ -25,7 +25,9 @@ use glam::Vec3;
 
 use crate::geom::Frame;
 use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, BONE_START};
+use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::smoothstep;
 use crate::hand::stages::sweep::{Sweep, SweepTable};
 
 /// How far short of the plane each side stops, metres.
@@ -70,11 +72,6 @@ pub fn soft_push(height: f32) -> f32 {
     }
 }
 
-fn smoothstep(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
-}
-
 /// One joint's fold plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FoldJoint {
@@ -104,6 +101,8 @@ struct FoldVertex {
 /// The fold planes of a hand and the vertices near each.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Folding {
+    /// The hand's axis, which the CMC joints bend from.
+    hand_axis: Vec3,
     joints: Vec<FoldJoint>,
     items: Vec<FoldVertex>,
     /// Vertices moved by the last update.
@@ -112,10 +111,10 @@ pub struct Folding {
 
 /// The bend of a digit's joint `k`: the angle between the bones on either
 /// side (the hand's axis before the CMC).
-fn bend(rig: &Rig, frames: &[Frame; BONE_COUNT], digit: Digit, k: usize) -> f32 {
+fn bend(hand_axis: Vec3, frames: &[Frame; BONE_COUNT], digit: Digit, k: usize) -> f32 {
     let b = BONE_START[digit.index()] + k;
     let before = if k == 0 {
-        rig.hand.y_axis()
+        hand_axis
     } else {
         frames[b - 1].y_axis()
     };
@@ -136,7 +135,10 @@ impl Folding {
     /// Finds the fold planes and the vertices near each, at rest.
     #[must_use]
     pub fn new(rig: &Rig, sweeps: &[Sweep; 5], bindings: &Bindings) -> Folding {
-        let mut out = Folding::default();
+        let mut out = Folding {
+            hand_axis: rig.hand.y_axis(),
+            ..Folding::default()
+        };
         let n = bindings.primary.len();
         for s in sweeps {
             let joints = fold_joints(s.digit);
@@ -176,7 +178,7 @@ impl Folding {
                     t,
                     sample,
                     frac: pos - sample as f32,
-                    rest_bend: bend(rig, &rig.rest_frames, s.digit, k),
+                    rest_bend: bend(out.hand_axis, &rig.rest_frames, s.digit, k),
                     start,
                     end: out.items.len() as u32,
                 });
@@ -208,21 +210,15 @@ impl Folding {
 
     /// Moves every vertex that has crossed its joint's plane back to its
     /// side. Allocates nothing.
-    pub fn apply(
-        &mut self,
-        rig: &Rig,
-        frames: &[Frame; BONE_COUNT],
-        sweeps: &[Sweep; 5],
-        positions: &mut [Vec3],
-    ) {
+    pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
         let mut moved = 0;
         for j in &self.joints {
-            let strength =
-                smoothstep((bend(rig, frames, j.digit, j.joint) - j.rest_bend).abs() / FULL_BEND);
+            let bent = bend(self.hand_axis, &posed.frames, j.digit, j.joint);
+            let strength = smoothstep((bent - j.rest_bend).abs() / FULL_BEND);
             if strength <= 0.0 {
                 continue;
             }
-            let (o, n) = Folding::plane(j, sweeps);
+            let (o, n) = Folding::plane(j, &posed.sweeps);
             for fv in &self.items[j.start as usize..j.end as usize] {
                 let p = &mut positions[fv.vertex as usize];
                 // Its own side of the plane is outside.

@@ -17,3 +17,11 @@ pub mod collide;
 pub mod fold;
 pub mod palm;
 pub mod sweep;
+
+/// `3x² − 2x³` of `x` clamped to `[0, 1]`: a C¹ ease from 0 to 1.
+#[inline]
+#[must_use]
+pub(crate) fn smoothstep(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}

@@ -57,7 +57,8 @@ use crate::geom::{BSplineSurface, Frame, SurfaceInterpolation};
 use crate::hand::error::HandError;
 use crate::hand::model::dof::{self, Axis, Joint, Pose};
 use crate::hand::model::mesh::Mesh;
-use crate::hand::model::skeleton::{Digit, JointId, Rig, BONE_COUNT, BONE_START};
+use crate::hand::model::skeleton::{Digit, JointId, Rig, BONE_START};
+use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
 
 /// Rows of the interpolation grid (wrist → MCP line).
@@ -168,6 +169,8 @@ pub struct PalmLine {
 /// The palm-control surface of one hand.
 #[derive(Debug, Clone)]
 pub struct Palm {
+    /// The hand's frame at rest, which the paths without a bone turn with.
+    hand: Frame,
     nodes: Vec<SkinPoint>,
     moving: Vec<MovingPoint>,
     is_moving: [bool; ROWS * COLS],
@@ -429,6 +432,7 @@ impl Palm {
             entry(Digit::Little, Joint::Mcp, Axis::Flex),
         ];
         Ok(Palm {
+            hand,
             nodes,
             moving,
             is_moving,
@@ -541,18 +545,13 @@ impl Palm {
     /// Deforms the palm: moves the interpolation points (44 from the skin,
     /// 10 on their paths), re-interpolates the surface and rebuilds every
     /// palm vertex by Eq. (2), minus its palm-line depth. Allocates nothing.
-    pub fn update(
-        &mut self,
-        pose: &Pose,
-        frames: &[Frame; BONE_COUNT],
-        hand: &Frame,
-        positions: &mut [Vec3],
-    ) {
+    pub fn update(&mut self, posed: &Posed, positions: &mut [Vec3]) {
+        let (frames, hand) = (&posed.frames, &self.hand);
         for (i, node) in self.nodes.iter().enumerate() {
             self.sweep_grid[i] = node.at(positions);
         }
         self.grid.copy_from_slice(&self.sweep_grid);
-        let activation = self.joint_activation(pose);
+        let activation = self.joint_activation(&posed.angles);
         for m in &self.moving {
             let s = smooth(activation[m.digit.index()]);
             let swept = self.sweep_grid[m.node];

@@ -1,0 +1,303 @@
+//! The collision primitives of a hand at rest: spheres along the digits,
+//! tangent planes on the palm surface, the skin each one carries, and the
+//! overlap they already have at rest.
+
+use glam::{Vec2, Vec3};
+
+use super::{Collisions, Settings, MARGIN, MAX_CONTACTS, PALM_U};
+use crate::geom::surface::SurfaceBasis;
+use crate::hand::error::HandError;
+use crate::hand::model::dof::{self, Axis, Joint};
+use crate::hand::model::skeleton::Digit;
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::palm::Palm;
+use crate::hand::stages::sweep::{Sweep, SAMPLES};
+
+/// A collision sphere on a digit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphereSpec {
+    /// Its digit.
+    pub digit: Digit,
+    /// Its sweep parameter.
+    pub t: f32,
+    /// Radius, metres.
+    pub radius: f32,
+    /// Whether it is one of the extra spheres at an IP, PIP or DIP joint.
+    pub joint: bool,
+    pub(super) sample: u16,
+    pub(super) frac: f32,
+    /// Offset in the sweep frame (the fingertip's sphere sits past `t = 1`).
+    pub(super) local: Vec3,
+}
+
+/// A tangent plane of the palm-control surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct PlaneSpec {
+    pub(super) uv: Vec2,
+    pub(super) basis: SurfaceBasis,
+    /// Radius of the disc it stands for, metres.
+    pub(super) half: f32,
+}
+
+/// Compressed lists: `items[offsets[k]..offsets[k + 1]]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(super) struct Lists {
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Lists {
+    pub(super) fn get(&self, k: usize) -> &[u32] {
+        &self.items[self.offsets[k] as usize..self.offsets[k + 1] as usize]
+    }
+}
+
+/// Which digit, and how far along it, a vertex's skin is: `None` for the
+/// palm (and back of the hand) short of the digit's sphere chain.
+fn digit_of(bindings: &Bindings, v: usize, start: &[f32; 5]) -> Option<(Digit, f32)> {
+    let d = bindings.primary[v];
+    let b = bindings
+        .of(v)
+        .iter()
+        .find(|b| b.sweep as usize == d.index())?;
+    (b.t() >= start[d.index()] && b.weight > 0.5).then(|| (d, b.t()))
+}
+
+fn locate(t: f32) -> (u16, f32) {
+    let pos = t.clamp(0.0, 1.0) * (SAMPLES - 1) as f32;
+    let i = (pos.floor() as usize).min(SAMPLES - 2);
+    (i as u16, pos - i as f32)
+}
+
+fn percentile(v: &mut [f32], q: f32) -> Option<f32> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f32::total_cmp);
+    Some(v[((v.len() - 1) as f32 * q).round() as usize])
+}
+
+impl Collisions {
+    /// Builds the primitives of a hand at rest.
+    pub fn new(
+        rest: &[Vec3],
+        sweeps: &[Sweep; 5],
+        bindings: &Bindings,
+        palm: &Palm,
+        settings: Settings,
+    ) -> Result<Collisions, HandError> {
+        settings.validate()?;
+        let n = rest.len();
+        // Where each digit's chain starts: past the web.
+        let mut start = [0.0f32; 5];
+        for s in sweeps {
+            let (a, b) = (s.joint_param(1), s.joint_param(2));
+            // The thumb has no web past its MCP; the fingers do.
+            let past = if s.digit == Digit::Thumb { 0.2 } else { 0.35 };
+            start[s.digit.index()] = a + past * (b - a);
+        }
+        let owner: Vec<Option<(Digit, f32)>> =
+            (0..n).map(|v| digit_of(bindings, v, &start)).collect();
+        let mut spheres = Vec::new();
+        let mut digit_range = [(0, 0); 5];
+        let mut centres = Vec::new();
+        for s in sweeps {
+            let k = s.digit.index();
+            let first = spheres.len();
+            let o = s.key_origins();
+            let length: f32 = o.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+            let t0 = start[k];
+            let count = (((1.0 - t0) * length / settings.sphere_spacing).ceil() as usize).max(1);
+            let mut ts: Vec<(f32, bool)> = (0..=count)
+                .map(|i| (t0 + (1.0 - t0) * i as f32 / count as f32, false))
+                .collect();
+            let last = s.digit.joints().len() - 1;
+            for j in 2..last {
+                ts.push((s.joint_param(j), true));
+            }
+            ts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let half = 0.5 * (1.0 - t0) / count as f32;
+            // The digit's own vertices, with t and in-plane distance.
+            let own: Vec<(usize, f32, Vec3)> = (0..n)
+                .filter_map(|v| {
+                    let (d, t) = owner[v]?;
+                    if d != s.digit {
+                        return None;
+                    }
+                    let b = bindings.of(v).iter().find(|b| b.sweep as usize == k)?;
+                    Some((v, t, b.local))
+                })
+                .collect();
+            for &(t, joint) in &ts {
+                let mut ds: Vec<f32> = own
+                    .iter()
+                    .filter(|(_, tv, _)| (tv - t).abs() <= half.max(1.0 / (SAMPLES - 1) as f32))
+                    .map(|(_, _, l)| l.truncate().length())
+                    .collect();
+                let Some(radius) = percentile(&mut ds, 0.9) else {
+                    continue;
+                };
+                let (sample, frac) = locate(t);
+                let mut local = Vec3::ZERO;
+                if t >= 1.0 - 1e-6 {
+                    // The tip: sit inside the cap, one radius short of its end.
+                    let reach = own
+                        .iter()
+                        .filter(|(_, tv, _)| *tv >= 1.0 - 2.0 * half)
+                        .map(|(_, _, l)| l.z)
+                        .fold(0.0f32, f32::max);
+                    local.z = reach - radius;
+                }
+                let (m, o) = s.table.frame(sample as usize, frac);
+                centres.push(m * local + o);
+                spheres.push(SphereSpec {
+                    digit: s.digit,
+                    t,
+                    radius,
+                    joint,
+                    sample,
+                    frac,
+                    local,
+                });
+            }
+            digit_range[k] = (first, spheres.len());
+        }
+        // Each sphere's skin: the digit's own vertices within 2.2 radii.
+        let mut sphere_vertices = Lists {
+            offsets: vec![0],
+            items: Vec::new(),
+        };
+        for (i, sp) in spheres.iter().enumerate() {
+            let c = centres[i];
+            for v in 0..n {
+                if owner[v].is_some_and(|(d, _)| d == sp.digit)
+                    && (rest[v] - c).length() < 2.2 * sp.radius
+                {
+                    sphere_vertices.items.push(v as u32);
+                }
+            }
+            sphere_vertices
+                .offsets
+                .push(sphere_vertices.items.len() as u32);
+        }
+        // Palm planes on a (u, v) grid.
+        let steps = (1.0 / settings.plane_step).round().max(1.0) as usize;
+        let mut planes = Vec::new();
+        let mut plane_points = Vec::new();
+        let mut plane_normals = Vec::new();
+        let surface = palm.surface();
+        for i in 0..=steps {
+            for j in 0..=steps {
+                // u up to the palm's last row short of the MCP line: beyond
+                // it the surface lies on the fingers' bases, whose folds the
+                // MCP planes handle.
+                let uv = Vec2::new(PALM_U * i as f32, j as f32) / steps as f32;
+                let basis = surface.basis_at(uv.x, uv.y);
+                let (p, nrm) = palm.rest_point_normal(&basis);
+                plane_points.push(p);
+                plane_normals.push(nrm);
+                planes.push(PlaneSpec {
+                    uv,
+                    basis,
+                    half: 0.0,
+                });
+            }
+        }
+        for i in 0..=steps {
+            for j in 0..=steps {
+                let k = i * (steps + 1) + j;
+                let mut far = 0.0f32;
+                for (di, dj) in [(0i32, 1i32), (1, 0), (0, -1), (-1, 0)] {
+                    let (a, b) = (i as i32 + di, j as i32 + dj);
+                    if (0..=steps as i32).contains(&a) && (0..=steps as i32).contains(&b) {
+                        let q = a as usize * (steps + 1) + b as usize;
+                        far = far.max((plane_points[q] - plane_points[k]).length());
+                    }
+                }
+                planes[k].half = 0.6 * far;
+            }
+        }
+        let palm_uv: Vec<(usize, Vec2)> = palm
+            .vertex_uvs()
+            .filter(|&(v, _)| owner[v].is_none())
+            .collect();
+        let mut plane_vertices = Lists {
+            offsets: vec![0],
+            items: Vec::new(),
+        };
+        for pl in &planes {
+            for &(v, uv) in &palm_uv {
+                let d = (uv - pl.uv).abs();
+                if d.x <= 1.5 * PALM_U * settings.plane_step && d.y <= 1.5 * settings.plane_step {
+                    plane_vertices.items.push(v as u32);
+                }
+            }
+            plane_vertices
+                .offsets
+                .push(plane_vertices.items.len() as u32);
+        }
+        let flex = Digit::ALL.map(|d| {
+            let joints: [Joint; 3] = if d == Digit::Thumb {
+                [Joint::Mcp, Joint::Ip, Joint::Ip]
+            } else {
+                [Joint::Mcp, Joint::Pip, Joint::Dip]
+            };
+            let mut out = [None; 3];
+            for (k, j) in joints.iter().enumerate() {
+                if d == Digit::Thumb && k == 2 {
+                    continue;
+                }
+                out[k] = dof::find(d, *j, Axis::Flex);
+            }
+            out
+        });
+        let ns = spheres.len();
+        let mut allow_ss = vec![0.0; ns * ns];
+        for i in 0..ns {
+            for j in 0..ns {
+                if spheres[i].digit != spheres[j].digit {
+                    let gap = (centres[j] - centres[i]).length();
+                    allow_ss[i * ns + j] =
+                        (spheres[i].radius + spheres[j].radius + MARGIN - gap).max(0.0);
+                }
+            }
+        }
+        let np = planes.len();
+        let mut allow_sp = vec![0.0; ns * np];
+        for i in 0..ns {
+            for k in 0..np {
+                let (c, r) = (centres[i], spheres[i].radius);
+                let (s, n) = (plane_points[k], plane_normals[k]);
+                let h = (c - s).dot(n);
+                // Over the whole region `detect` eases in (see there).
+                if h >= -2.0 * r && (c - s - n * h).length() <= 2.0 * planes[k].half {
+                    allow_sp[i * np + k] = (r + MARGIN - h).max(0.0);
+                }
+            }
+        }
+        let rest_planes = plane_points
+            .iter()
+            .copied()
+            .zip(plane_normals.iter().copied())
+            .collect();
+        Ok(Collisions {
+            rest_planes,
+            allow_ss,
+            allow_sp,
+            settings,
+            spheres,
+            digit_range,
+            centres,
+            sphere_vertices,
+            planes,
+            plane_points,
+            plane_normals,
+            plane_vertices,
+            objects: Vec::new(),
+            next_id: 1,
+            contacts: Vec::with_capacity(MAX_CONTACTS),
+            dropped: 0,
+            flex,
+        })
+    }
+}
