@@ -36,7 +36,7 @@ use glam::{Mat3, Vec3};
 
 use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
-use crate::hand::stages::sweep::{Sweep, SweepTable, SAMPLES};
+use crate::hand::stages::sweep::{Sweep, SweepPoint, SweepTable, SAMPLES};
 
 /// Coarse step of the plane search, in samples.
 const COARSE: usize = 8;
@@ -62,10 +62,8 @@ const MIN_WEIGHT: f32 = 1e-3;
 pub struct Binding {
     /// Which sweep.
     pub sweep: u8,
-    /// Sample index of the table interval holding `t`.
-    pub sample: u16,
-    /// Position of `t` inside that interval, in [0, 1].
-    pub frac: f32,
+    /// Where on the sweep: the `t` of Eq. (1).
+    pub at: SweepPoint,
     /// `(d cos θ, d sin θ, h)` in the sweep frame at `t`.
     pub local: Vec3,
     /// Blending weight (the weights of a vertex sum to 1).
@@ -76,7 +74,7 @@ impl Binding {
     /// The sweep parameter `t`.
     #[must_use]
     pub fn t(&self) -> f32 {
-        SweepTable::t_of(self.sample as usize, self.frac)
+        self.at.t()
     }
 
     /// `(θ, d)`: the polar coordinates of Eq. (1).
@@ -111,8 +109,7 @@ impl Bindings {
 /// Where a vertex sits relative to one sweep.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
-    sample: u16,
-    frac: f32,
+    at: SweepPoint,
     local: Vec3,
     /// In-plane distance (plus the axial offset beyond the ends).
     dist: f32,
@@ -123,15 +120,11 @@ fn signed(table: &SweepTable, i: usize, v: Vec3) -> f32 {
 }
 
 fn candidate(table: &SweepTable, i: usize, f: f32, v: Vec3) -> Candidate {
-    let (m, o): (Mat3, Vec3) = table.frame(i, f);
+    let at = SweepPoint::new(i, f);
+    let (m, o): (Mat3, Vec3) = table.frame(at);
     let local = m.inverse() * (v - o);
     let dist = local.truncate().length() + local.z.abs();
-    Candidate {
-        sample: i as u16,
-        frac: f,
-        local,
-        dist,
-    }
+    Candidate { at, local, dist }
 }
 
 /// Binds `v` to the sweep tabulated in `table`: the plane crossing with the
@@ -232,8 +225,7 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
     let n = positions.len();
     let mut cands = vec![
         [Candidate {
-            sample: 0,
-            frac: 0.0,
+            at: SweepPoint::new(0, 0.0),
             local: Vec3::ZERO,
             dist: 0.0
         }; 5];
@@ -264,7 +256,7 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         let mut ds: Vec<f32> = cands
             .iter()
             .filter(|c| {
-                let t = SweepTable::t_of(c[k].sample as usize, c[k].frac);
+                let t = c[k].at.t();
                 let closest = (0..5).all(|j| c[j].dist >= c[k].dist);
                 closest && t > ta && t < tb
             })
@@ -300,7 +292,7 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
     };
     out.offsets.push(0);
     for c in &cands {
-        let t = |k: usize| SweepTable::t_of(c[k].sample as usize, c[k].frac);
+        let t = |k: usize| c[k].at.t();
         let closest = (0..5)
             .min_by(|&a, &b| c[a].dist.total_cmp(&c[b].dist))
             .expect("five sweeps");
@@ -326,8 +318,7 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
             if w[k] > 0.0 {
                 out.items.push(Binding {
                     sweep: k as u8,
-                    sample: c[k].sample,
-                    frac: c[k].frac,
+                    at: c[k].at,
                     local: c[k].local,
                     weight: w[k] / sum,
                 });
@@ -349,7 +340,7 @@ pub fn reconstruct(bindings: &Bindings, posed: &Posed, out: &mut [Vec3]) {
     for (o, w) in out.iter_mut().zip(bindings.offsets.windows(2)) {
         let mut acc = glam::Vec3A::ZERO;
         for b in &bindings.items[w[0] as usize..w[1] as usize] {
-            let p = tables[b.sweep as usize].point(b.sample as usize, b.frac, b.local.into());
+            let p = tables[b.sweep as usize].point(b.at, b.local.into());
             acc += p * b.weight;
         }
         *o = acc.into();

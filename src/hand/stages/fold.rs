@@ -28,7 +28,7 @@ use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, BONE_START};
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::smoothstep;
-use crate::hand::stages::sweep::{Sweep, SweepTable};
+use crate::hand::stages::sweep::{Sweep, SweepPoint, SweepTable};
 
 /// How far short of the plane each side stops, metres.
 pub const GAP: f32 = 0.00015;
@@ -81,8 +81,7 @@ pub struct FoldJoint {
     pub joint: usize,
     /// `t_J`.
     pub t: f32,
-    sample: usize,
-    frac: f32,
+    at: SweepPoint,
     rest_bend: f32,
     /// Its vertices are `items[start..end]`.
     start: u32,
@@ -170,14 +169,11 @@ impl Folding {
                         }
                     }
                 }
-                let pos = t * (crate::hand::stages::sweep::SAMPLES - 1) as f32;
-                let sample = (pos.floor() as usize).min(crate::hand::stages::sweep::SAMPLES - 2);
                 out.joints.push(FoldJoint {
                     digit: s.digit,
                     joint: k,
                     t,
-                    sample,
-                    frac: pos - sample as f32,
+                    at: SweepPoint::at(t),
                     rest_bend: bend(out.hand_axis, &rig.rest_frames, s.digit, k),
                     start,
                     end: out.items.len() as u32,
@@ -198,7 +194,7 @@ impl Folding {
     #[must_use]
     pub fn plane(joint: &FoldJoint, sweeps: &[Sweep; 5]) -> (Vec3, Vec3) {
         let table: &SweepTable = &sweeps[joint.digit.index()].table;
-        let (m, o) = table.frame(joint.sample, joint.frac);
+        let (m, o) = table.frame(joint.at);
         (o, m.z_axis.normalize_or_zero())
     }
 

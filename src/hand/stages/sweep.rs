@@ -61,10 +61,11 @@ impl SweepTable {
         }
     }
 
-    /// The frame at sample `i` blended toward sample `i + 1` by `f`.
+    /// The frame at `at`: its sample's blended toward the next.
     #[must_use]
     #[inline]
-    pub fn frame(&self, i: usize, f: f32) -> (Mat3, Vec3) {
+    pub fn frame(&self, at: SweepPoint) -> (Mat3, Vec3) {
+        let (i, f) = (at.sample as usize, at.frac);
         let (m0, m1) = (self.rotation[i], self.rotation[i + 1]);
         let m = Mat3::from_cols(
             m0.x_axis + (m1.x_axis - m0.x_axis) * f,
@@ -83,19 +84,58 @@ impl SweepTable {
         }
     }
 
-    /// The point at `local` in the frame at sample `i` blended toward
-    /// `i + 1` by `f`: the same as [`SweepTable::frame`] applied, in SIMD.
+    /// The point at `local` in the frame at `at`: the same as
+    /// [`SweepTable::frame`] applied, in SIMD.
     #[inline]
     #[must_use]
-    pub(crate) fn point(&self, i: usize, f: f32, local: Vec3A) -> Vec3A {
-        let (r, t, dr, dt) = &self.simd[i];
-        *r * local + *t + (*dr * local + *dt) * f
+    pub(crate) fn point(&self, at: SweepPoint, local: Vec3A) -> Vec3A {
+        let (r, t, dr, dt) = &self.simd[at.sample as usize];
+        *r * local + *t + (*dr * local + *dt) * at.frac
+    }
+}
+
+/// A place along a sweep, as the tables hold it: the sample interval that
+/// holds `t` and the position inside it. Bindings, collision spheres and
+/// fold planes all sit at one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// Index of the table interval (`0 ..= SAMPLES − 2`).
+    pub sample: u16,
+    /// Position inside it, in `[0, 1]`.
+    pub frac: f32,
+}
+
+impl SweepPoint {
+    /// The point of parameter `t`, clamped to `[0, 1]`.
+    #[must_use]
+    pub fn at(t: f32) -> SweepPoint {
+        let pos = t.clamp(0.0, 1.0) * (SAMPLES - 1) as f32;
+        let i = (pos.floor() as usize).min(SAMPLES - 2);
+        SweepPoint {
+            sample: i as u16,
+            frac: pos - i as f32,
+        }
     }
 
-    /// Parameter `t` of sample `i` plus fraction `f`.
+    /// Sample `i` blended toward `i + 1` by `frac`.
     #[must_use]
-    pub fn t_of(i: usize, f: f32) -> f32 {
-        (i as f32 + f) / (SAMPLES - 1) as f32
+    pub fn new(i: usize, frac: f32) -> SweepPoint {
+        SweepPoint {
+            sample: i as u16,
+            frac,
+        }
+    }
+
+    /// Its parameter `t`.
+    #[must_use]
+    pub fn t(self) -> f32 {
+        (self.sample as f32 + self.frac) / (SAMPLES - 1) as f32
+    }
+
+    /// The parameter of sample `i` itself.
+    #[must_use]
+    pub fn t_of_sample(i: usize) -> f32 {
+        SweepPoint::new(i, 0.0).t()
     }
 }
 
@@ -200,7 +240,7 @@ impl Sweep {
         };
         sweep.samples = (0..SAMPLES)
             .map(|i| {
-                let t = SweepTable::t_of(i, 0.0);
+                let t = SweepPoint::t_of_sample(i);
                 let (span, basis) = sweep.trajectory.basis(t);
                 let (segment, frac) = sweep.orientation.segment_of(t);
                 SampleAt {
@@ -282,7 +322,7 @@ impl Sweep {
                 }
                 seg.1.at(at.frac)
             } else {
-                self.orientation.eval(SweepTable::t_of(i, 0.0))
+                self.orientation.eval(SweepPoint::t_of_sample(i))
             };
             self.table.rotation[i] = Mat3::from_quat(q);
         }
@@ -303,8 +343,8 @@ mod tests {
             h.update();
             for s in h.sweeps() {
                 for i in (0..SAMPLES).step_by(7) {
-                    let exact = s.eval(SweepTable::t_of(i, 0.0));
-                    let (m, o) = s.table.frame(i, 0.0);
+                    let exact = s.eval(SweepPoint::t_of_sample(i));
+                    let (m, o) = s.table.frame(SweepPoint::new(i, 0.0));
                     assert!(
                         (o - exact.origin).length() < 1e-6,
                         "{preset} {:?} sample {i}",

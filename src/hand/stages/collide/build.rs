@@ -11,7 +11,7 @@ use crate::hand::model::dof::{self, Axis, Joint};
 use crate::hand::model::skeleton::Digit;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::palm::Palm;
-use crate::hand::stages::sweep::{Sweep, SAMPLES};
+use crate::hand::stages::sweep::{Sweep, SweepPoint, SAMPLES};
 
 /// A collision sphere on a digit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,8 +24,7 @@ pub struct SphereSpec {
     pub radius: f32,
     /// Whether it is one of the extra spheres at an IP, PIP or DIP joint.
     pub joint: bool,
-    pub(super) sample: u16,
-    pub(super) frac: f32,
+    pub(super) at: SweepPoint,
     /// Offset in the sweep frame (the fingertip's sphere sits past `t = 1`).
     pub(super) local: Vec3,
 }
@@ -61,12 +60,6 @@ fn digit_of(bindings: &Bindings, v: usize, start: &[f32; 5]) -> Option<(Digit, f
         .iter()
         .find(|b| b.sweep as usize == d.index())?;
     (b.t() >= start[d.index()] && b.weight > 0.5).then(|| (d, b.t()))
-}
-
-fn locate(t: f32) -> (u16, f32) {
-    let pos = t.clamp(0.0, 1.0) * (SAMPLES - 1) as f32;
-    let i = (pos.floor() as usize).min(SAMPLES - 2);
-    (i as u16, pos - i as f32)
 }
 
 fn percentile(v: &mut [f32], q: f32) -> Option<f32> {
@@ -137,7 +130,7 @@ impl Collisions {
                 let Some(radius) = percentile(&mut ds, 0.9) else {
                     continue;
                 };
-                let (sample, frac) = locate(t);
+                let at = SweepPoint::at(t);
                 let mut local = Vec3::ZERO;
                 if t >= 1.0 - 1e-6 {
                     // The tip: sit inside the cap, one radius short of its end.
@@ -148,15 +141,14 @@ impl Collisions {
                         .fold(0.0f32, f32::max);
                     local.z = reach - radius;
                 }
-                let (m, o) = s.table.frame(sample as usize, frac);
+                let (m, o) = s.table.frame(at);
                 centres.push(m * local + o);
                 spheres.push(SphereSpec {
                     digit: s.digit,
                     t,
                     radius,
                     joint,
-                    sample,
-                    frac,
+                    at,
                     local,
                 });
             }

@@ -39,7 +39,7 @@ impl Collisions {
         let pose = &posed.angles;
         for (i, sp) in self.spheres.iter().enumerate() {
             let table: &SweepTable = &posed.sweeps[sp.digit.index()].table;
-            let (m, o) = table.frame(sp.sample as usize, sp.frac);
+            let (m, o) = table.frame(sp.at);
             self.centres[i] = m * sp.local + o;
         }
         for (k, pl) in self.planes.iter().enumerate() {

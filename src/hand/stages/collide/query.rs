@@ -12,9 +12,7 @@ impl Collisions {
     #[must_use]
     pub fn centre_on(&self, i: usize, sweeps: &[Sweep; 5]) -> Vec3 {
         let sp = &self.spheres[i];
-        let (m, o) = sweeps[sp.digit.index()]
-            .table
-            .frame(sp.sample as usize, sp.frac);
+        let (m, o) = sweeps[sp.digit.index()].table.frame(sp.at);
         m * sp.local + o
     }
 
