@@ -154,7 +154,7 @@ pub struct Ball {
 }
 
 /// What one frame draws.
-pub struct Frame<'a> {
+pub struct FrameDraw<'a> {
     pub view: &'a View,
     /// Hand coordinates → display frame.
     pub model: Mat4,
@@ -427,7 +427,7 @@ impl Renderer {
         self.gl.uniform3f(p.u(name), v.x, v.y, v.z);
     }
 
-    fn draw_layer(&self, li: usize, f: &Frame<'_>, key_dir: Vec3, w: i32, h: i32) {
+    fn draw_layer(&self, li: usize, f: &FrameDraw<'_>, key_dir: Vec3, w: i32, h: i32) {
         let gl = &self.gl;
         let slots = &self.layers[li];
         let v = f.view;
@@ -460,7 +460,7 @@ impl Renderer {
         }
     }
 
-    fn ball_model(f: &Frame<'_>) -> Option<(Mat4, f32)> {
+    fn ball_model(f: &FrameDraw<'_>) -> Option<(Mat4, f32)> {
         f.ball.map(|b| {
             let m = f.model
                 * Mat4::from_scale_rotation_translation(
@@ -473,7 +473,7 @@ impl Renderer {
     }
 
     /// Draws one frame into a drawing buffer of `w` × `h` pixels.
-    pub fn draw(&self, f: &Frame<'_>, xray: bool, w: i32, h: i32) {
+    pub fn draw(&self, f: &FrameDraw<'_>, xray: bool, w: i32, h: i32) {
         let gl = &self.gl;
         let v = f.view;
         let (center, radius) = ((f.bounds.0 + f.bounds.1) * 0.5, v.radius);

@@ -1,0 +1,202 @@
+//! `Hand`: the pipeline's options, by the names JavaScript knows them by.
+//!
+//! This file owns the names ([`NAMES`]) and maps each to a field of the
+//! core's typed options: the switches are fields of [`Options`], the
+//! collision spacing and step fields of [`Settings`]. [`get`] reads them
+//! with `Hand::options` and `Collisions::settings`; [`set`] changes one
+//! field and hands the whole struct to `set_switches` or
+//! `set_collision_settings`, the only two functions here that write to the
+//! core.
+
+use wasm_bindgen::prelude::*;
+
+use super::args::{string_arg, type_name};
+use super::{js_err, JsHand};
+use crate::hand::facade::Options;
+use crate::hand::stages::collide::Settings;
+use crate::hand::{Hand, HandError};
+
+/// The options' names, as `setOption` and `getOption` take them.
+pub(crate) const NAMES: [&str; 5] = [
+    "palmSurface",
+    "foldAtJoints",
+    "resolveCollisions",
+    "sphereSpacing",
+    "planeStep",
+];
+
+/// One option, in the order of [`NAMES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Named {
+    PalmSurface,
+    FoldAtJoints,
+    ResolveCollisions,
+    SphereSpacing,
+    PlaneStep,
+}
+
+impl Named {
+    const ALL: [Named; 5] = [
+        Named::PalmSurface,
+        Named::FoldAtJoints,
+        Named::ResolveCollisions,
+        Named::SphereSpacing,
+        Named::PlaneStep,
+    ];
+
+    /// The option called `name`, or an error that lists the names.
+    fn parse(name: &str) -> Result<Named, HandError> {
+        NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| Named::ALL[i])
+            .ok_or_else(|| HandError::UnknownName {
+                kind: "option",
+                name: name.to_string(),
+                hint: format!("options are {}", NAMES.join(", ")),
+            })
+    }
+}
+
+/// The value of option `name`; a switch reads as 0 (off) or 1 (on).
+pub(crate) fn get(hand: &Hand, name: &str) -> Result<f32, HandError> {
+    let option = Named::parse(name)?;
+    let (switches, settings) = (hand.options(), hand.collisions().settings());
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    Ok(match option {
+        Named::PalmSurface => flag(switches.palm_surface),
+        Named::FoldAtJoints => flag(switches.fold_at_joints),
+        Named::ResolveCollisions => flag(switches.resolve_collisions),
+        Named::SphereSpacing => settings.sphere_spacing,
+        Named::PlaneStep => settings.plane_step,
+    })
+}
+
+/// Sets option `name`. A switch is on for any number but 0. The spacing
+/// and the step are checked by the core, and setting either rebuilds the
+/// collision primitives (the objects are kept). A refused value changes
+/// nothing. Takes effect at the next update.
+pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandError> {
+    if !value.is_finite() {
+        return Err(HandError::NotFinite(format!("option {name} = {value}")));
+    }
+    let option = Named::parse(name)?;
+    let (switches, settings) = (hand.options(), hand.collisions().settings());
+    let on = value != 0.0;
+    match option {
+        Named::PalmSurface => set_switches(
+            hand,
+            Options {
+                palm_surface: on,
+                ..switches
+            },
+        ),
+        Named::FoldAtJoints => set_switches(
+            hand,
+            Options {
+                fold_at_joints: on,
+                ..switches
+            },
+        ),
+        Named::ResolveCollisions => set_switches(
+            hand,
+            Options {
+                resolve_collisions: on,
+                ..switches
+            },
+        ),
+        Named::SphereSpacing => set_collision_settings(
+            hand,
+            Settings {
+                sphere_spacing: value,
+                ..settings
+            },
+        ),
+        Named::PlaneStep => set_collision_settings(
+            hand,
+            Settings {
+                plane_step: value,
+                ..settings
+            },
+        ),
+    }
+}
+
+// The two writes to the core. The core takes an option by name, one a call
+// (`Hand::set_option`), so each hands over its struct field by field; where
+// the core takes the typed structs, each is one call to it.
+
+/// Makes `o` the hand's switches.
+fn set_switches(hand: &mut Hand, o: Options) -> Result<(), HandError> {
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    hand.set_option("palmSurface", flag(o.palm_surface))?;
+    hand.set_option("foldAtJoints", flag(o.fold_at_joints))?;
+    hand.set_option("resolveCollisions", flag(o.resolve_collisions))
+}
+
+/// Makes `s` the hand's collision settings, rebuilding the primitives even
+/// when `s` is what the hand has. `set` changes one field at a time; that
+/// field goes first, so a value out of range changes nothing.
+fn set_collision_settings(hand: &mut Hand, s: Settings) -> Result<(), HandError> {
+    let old = hand.collisions().settings();
+    let step_changed = s.plane_step != old.plane_step;
+    if step_changed {
+        hand.set_option("planeStep", s.plane_step)?;
+    }
+    if !step_changed || s.sphere_spacing != old.sphere_spacing {
+        hand.set_option("sphereSpacing", s.sphere_spacing)?;
+    }
+    Ok(())
+}
+
+#[wasm_bindgen(js_class = Hand)]
+impl JsHand {
+    /// Sets a pipeline option. Takes effect at the next `update()`. Throws,
+    /// changing nothing, for an unknown name or a value out of range.
+    /// - `palmSurface` (boolean, default true): the palm-control surface;
+    ///   false shows the sweeps alone, whose palm crushes.
+    /// - `foldAtJoints` (boolean, default true): skin crossing a joint's
+    ///   cross-sectional plane is projected back to its side.
+    /// - `resolveCollisions` (boolean, default true): skin that penetrates
+    ///   another part or an object is pushed out; off, contacts are still
+    ///   reported.
+    /// - `sphereSpacing` (metres, default 0.004, 0.0005 to 0.05): distance
+    ///   between collision spheres along a digit.
+    /// - `planeStep` (default 0.1, 0.02 to 0.5): step of the palm's tangent
+    ///   planes in (u, v).
+    #[wasm_bindgen(js_name = setOption)]
+    pub fn set_option(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        value: JsValue,
+    ) -> Result<(), JsError> {
+        let name = &string_arg(&name, "the option name")?;
+        // An unknown name is the first thing to say.
+        get(&self.hand(), name).map_err(js_err)?;
+        let v = if let Some(b) = value.as_bool() {
+            if b {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            value.as_f64().ok_or_else(|| {
+                JsError::new(&format!(
+                    "option {name} needs a boolean or a number, not {}",
+                    type_name(&value)
+                ))
+            })? as f32
+        };
+        set(&mut self.hand_mut(), name, v).map_err(js_err)
+    }
+
+    /// The value of an option (see `setOption`); booleans read as 0 or 1.
+    #[wasm_bindgen(js_name = getOption)]
+    pub fn get_option(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<f32, JsError> {
+        let name = &string_arg(&name, "the option name")?;
+        get(&self.hand(), name).map_err(js_err)
+    }
+}
