@@ -9,6 +9,7 @@ use sweephand::geom::Frame;
 use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::model::mesh::{compute_normals, WeldMap};
 use sweephand::hand::model::skeleton::{BONE_COUNT, JOINT_COUNT};
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::stages::binding;
 use sweephand::hand::stages::collide::Response;
 use sweephand::hand::{Hand, Side};
@@ -79,13 +80,11 @@ fn whole(c: &mut Criterion) {
         g.bench_function(format!("all features, {n} vertices"), |b| {
             b.iter(|| h.update())
         });
-        for (name, v) in [
-            ("palmSurface", 0.0),
-            ("foldAtJoints", 0.0),
-            ("resolveCollisions", 0.0),
-        ] {
-            h.set_option(name, v).unwrap();
-        }
+        h.set_options(Options {
+            palm_surface: false,
+            fold_at_joints: false,
+            resolve_collisions: false,
+        });
         g.bench_function(format!("sweeps only, {n} vertices"), |b| {
             b.iter(|| h.update())
         });

@@ -7,6 +7,7 @@
 mod hands;
 use std::time::Instant;
 
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::stages::collide::Response;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -43,11 +44,23 @@ fn main() {
         h.update();
         let runs = 1000;
         let all = time(runs, || h.update());
-        h.set_option("resolveCollisions", 0.0).unwrap();
-        h.set_option("foldAtJoints", 0.0).unwrap();
+        h.set_options(Options {
+            resolve_collisions: false,
+            ..h.options()
+        });
+        h.set_options(Options {
+            fold_at_joints: false,
+            ..h.options()
+        });
         let neither = time(runs, || h.update());
-        h.set_option("resolveCollisions", 1.0).unwrap();
-        h.set_option("foldAtJoints", 1.0).unwrap();
+        h.set_options(Options {
+            resolve_collisions: true,
+            ..h.options()
+        });
+        h.set_options(Options {
+            fold_at_joints: true,
+            ..h.options()
+        });
         // Each stage alone, on copies, from the skin as the update left it.
         h.update();
         let (posed, palm) = (h.posed().clone(), h.palm().clone());

@@ -9,6 +9,7 @@ mod intersect;
 
 use std::collections::BTreeMap;
 
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::Hand;
 
 fn part(h: &Hand, v: u32) -> String {
@@ -39,9 +40,12 @@ fn main() {
             h.set_preset(pose).unwrap();
         }
         let mut line = Vec::new();
-        for (fold, resolve) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)] {
-            h.set_option("foldAtJoints", fold).unwrap();
-            h.set_option("resolveCollisions", resolve).unwrap();
+        for (fold, resolve) in [(false, false), (true, false), (true, true)] {
+            h.set_options(Options {
+                fold_at_joints: fold,
+                resolve_collisions: resolve,
+                ..h.options()
+            });
             h.update();
             let pairs = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon);
             let mut by: BTreeMap<String, usize> = BTreeMap::new();

@@ -6,6 +6,7 @@
 //!
 //! Run: `cargo run --release --example palm_metrics`.
 use glam::Vec3;
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::{Hand, Side};
 use sweephand::quality::PalmFlesh;
 
@@ -43,12 +44,24 @@ fn main() {
         h.set_preset("fist").unwrap();
         // The palm stage alone: folding and the collision response (which
         // presses the fingertips into the palm) come after it.
-        h.set_option("foldAtJoints", 0.0).unwrap();
-        h.set_option("resolveCollisions", 0.0).unwrap();
-        h.set_option("palmSurface", 0.0).unwrap();
+        h.set_options(Options {
+            fold_at_joints: false,
+            ..h.options()
+        });
+        h.set_options(Options {
+            resolve_collisions: false,
+            ..h.options()
+        });
+        h.set_options(Options {
+            palm_surface: false,
+            ..h.options()
+        });
         h.update();
         let sweeps = h.deformed().to_vec();
-        h.set_option("palmSurface", 1.0).unwrap();
+        h.set_options(Options {
+            palm_surface: true,
+            ..h.options()
+        });
         h.update();
         let surf = h.deformed().to_vec();
         let mut frames = [sweephand::geom::Frame::IDENTITY; 19];

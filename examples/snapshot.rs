@@ -4,6 +4,7 @@
 //! `cargo run --release --example snapshot -- [default|webxr] <preset> <out.png> [fold] [resolve]`
 //! (`fold` and `resolve` are 0 or 1, default 1).
 use glam::{Mat3, Vec3};
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::{Hand, Side};
 
 fn crc32(data: &[u8]) -> u32 {
@@ -82,8 +83,11 @@ fn main() {
     } else {
         Hand::default_hand(Side::Right, 7500).unwrap()
     };
-    hand.set_option("foldAtJoints", flag(4)).unwrap();
-    hand.set_option("resolveCollisions", flag(5)).unwrap();
+    hand.set_options(Options {
+        fold_at_joints: flag(4) != 0.0,
+        resolve_collisions: flag(5) != 0.0,
+        ..hand.options()
+    });
     hand.set_preset(preset).unwrap();
     hand.update();
     let rig = hand.rig().hand;

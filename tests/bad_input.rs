@@ -17,6 +17,7 @@ use glam::{Mat4, Vec3};
 use sweephand::hand::io::gltf_import::import_glb;
 use sweephand::hand::io::state::MAX_CHARS;
 use sweephand::hand::model::mesh::{MAX_TRIANGLES, MAX_VERTICES};
+use sweephand::hand::stages::collide::Settings;
 use sweephand::hand::stages::collide::Shape;
 use sweephand::hand::{Hand, HandError, JointId, Mesh, RestJoints, Side};
 
@@ -53,16 +54,8 @@ struct Seen {
     normals: Vec<f32>,
     lines: usize,
     objects: Vec<String>,
-    options: Vec<f32>,
+    options: String,
 }
-
-const OPTIONS: [&str; 5] = [
-    "palmSurface",
-    "foldAtJoints",
-    "resolveCollisions",
-    "sphereSpacing",
-    "planeStep",
-];
 
 fn seen(h: &mut Hand) -> Seen {
     h.update();
@@ -78,11 +71,19 @@ fn seen(h: &mut Hand) -> Seen {
             .iter()
             .map(|o| format!("{o:?}"))
             .collect(),
-        options: OPTIONS.iter().map(|o| h.option(o).unwrap()).collect(),
+        options: format!("{:?} {:?}", h.options(), h.collision_settings()),
     }
 }
 
 type Call = Box<dyn Fn(&mut Hand) -> Result<(), HandError>>;
+
+/// The hand's collision settings with another sphere spacing.
+fn spacing(h: &Hand, sphere_spacing: f32) -> Settings {
+    Settings {
+        sphere_spacing,
+        ..h.collision_settings()
+    }
+}
 
 fn call(f: impl Fn(&mut Hand) -> Result<(), HandError> + 'static) -> Call {
     Box::new(f)
@@ -158,27 +159,24 @@ fn bad_angles_and_names_are_refused_and_change_nothing() {
             call(|h| h.set_preset("fits")),
         ),
         (
-            "an unknown option",
-            &[
-                "unknown option name \"resolveColisions\"",
-                "resolveCollisions",
-            ],
-            call(|h| h.set_option("resolveColisions", 0.0)),
-        ),
-        (
-            "a NaN option",
-            &["sphereSpacing"],
-            call(|h| h.set_option("sphereSpacing", f32::NAN)),
+            "a NaN sphere spacing",
+            &["sphere spacing NaN m"],
+            call(|h| h.set_collision_settings(spacing(h, f32::NAN))),
         ),
         (
             "a negative sphere spacing",
-            &["sphereSpacing"],
-            call(|h| h.set_option("sphereSpacing", -0.004)),
+            &["sphere spacing -0.004 m"],
+            call(|h| h.set_collision_settings(spacing(h, -0.004))),
         ),
         (
             "an infinite plane step",
-            &["planeStep"],
-            call(|h| h.set_option("planeStep", f32::INFINITY)),
+            &["plane step inf"],
+            call(|h| {
+                h.set_collision_settings(Settings {
+                    plane_step: f32::INFINITY,
+                    ..h.collision_settings()
+                })
+            }),
         ),
     ]);
 }

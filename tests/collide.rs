@@ -12,7 +12,8 @@ use hands::hold_ball;
 use std::collections::HashMap;
 
 use glam::Vec3;
-use sweephand::hand::stages::collide::{Part, Shape};
+use sweephand::hand::pipeline::Options;
+use sweephand::hand::stages::collide::{Part, Settings, Shape};
 use sweephand::hand::{Digit, Hand, HandError, Side};
 
 fn hands() -> Vec<(&'static str, Hand)> {
@@ -23,10 +24,11 @@ fn hands() -> Vec<(&'static str, Hand)> {
 }
 
 fn set(h: &mut Hand, fold: bool, resolve: bool) {
-    h.set_option("foldAtJoints", f32::from(u8::from(fold)))
-        .unwrap();
-    h.set_option("resolveCollisions", f32::from(u8::from(resolve)))
-        .unwrap();
+    h.set_options(Options {
+        fold_at_joints: fold,
+        resolve_collisions: resolve,
+        ..h.options()
+    });
 }
 
 fn intersections(h: &Hand) -> usize {
@@ -433,21 +435,36 @@ fn bad_objects_and_options_are_refused_and_change_nothing() {
     assert!(e.to_string().contains("999"), "{e}");
     assert!(h.remove_object(999).is_err());
     assert_eq!(h.objects(), &before[..]);
-    for (name, v) in [
-        ("sphereSpacing", 0.0),
-        ("sphereSpacing", 1.0),
-        ("planeStep", 0.001),
-        ("sphereSpacing", f32::NAN),
+    let settings = h.collision_settings();
+    for bad in [
+        Settings {
+            sphere_spacing: 0.0,
+            ..settings
+        },
+        Settings {
+            sphere_spacing: 1.0,
+            ..settings
+        },
+        Settings {
+            plane_step: 0.001,
+            ..settings
+        },
+        Settings {
+            sphere_spacing: f32::NAN,
+            ..settings
+        },
     ] {
-        let spacing = h.option("sphereSpacing").unwrap();
-        assert!(h.set_option(name, v).is_err(), "{name} = {v}");
-        assert_eq!(h.option("sphereSpacing").unwrap(), spacing);
+        assert!(h.set_collision_settings(bad).is_err(), "{bad:?}");
+        assert_eq!(h.collision_settings(), settings);
     }
-    assert!(h.set_option("collide", 1.0).is_err());
     // A rebuild keeps the objects.
-    h.set_option("sphereSpacing", 0.008).unwrap();
+    h.set_collision_settings(Settings {
+        sphere_spacing: 0.008,
+        ..h.collision_settings()
+    })
+    .unwrap();
     assert_eq!(h.objects(), &before[..]);
-    assert_eq!(h.option("sphereSpacing").unwrap(), 0.008);
+    assert_eq!(h.collision_settings().sphere_spacing, 0.008);
 }
 
 #[test]
@@ -455,8 +472,16 @@ fn sampling_intervals_set_the_number_of_primitives() {
     let mut h = Hand::default_hand(Side::Right, 2000).unwrap();
     let n = h.collisions().spheres().len();
     let planes = h.collisions().planes().count();
-    h.set_option("sphereSpacing", 0.008).unwrap();
-    h.set_option("planeStep", 0.2).unwrap();
+    h.set_collision_settings(Settings {
+        sphere_spacing: 0.008,
+        ..h.collision_settings()
+    })
+    .unwrap();
+    h.set_collision_settings(Settings {
+        plane_step: 0.2,
+        ..h.collision_settings()
+    })
+    .unwrap();
     assert!(h.collisions().spheres().len() < n);
     assert!(h.collisions().planes().count() < planes);
     // Joint spheres stay at every IP, PIP and DIP.

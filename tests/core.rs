@@ -3,6 +3,7 @@
 use glam::Vec3;
 use sweephand::hand::model::default_hand;
 use sweephand::hand::model::dof::DOFS;
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::{Digit, Hand, JointId, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
@@ -112,7 +113,10 @@ fn moving_one_finger_moves_no_vertex_of_another() {
         let owner = finger_vertices(&h);
         // The sweeps' independence: a finger that touches another pushes it
         // (tests/collide.rs), so the response is off here.
-        h.set_option("resolveCollisions", 0.0).unwrap();
+        h.set_options(Options {
+            resolve_collisions: false,
+            ..h.options()
+        });
         for moved in Digit::ALL {
             h.set_preset("flat").unwrap();
             h.update();

@@ -1,6 +1,7 @@
 //! The palm-control surface and palm lines on real hands.
 
 use glam::Vec3;
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::{Hand, Side};
 
 const WEBXR: &[u8] = include_bytes!(concat!(
@@ -16,10 +17,16 @@ fn hands() -> Vec<(&'static str, Hand)> {
 }
 
 fn sweeps_and_surface(h: &mut Hand) -> (Vec<Vec3>, Vec<Vec3>) {
-    h.set_option("palmSurface", 0.0).unwrap();
+    h.set_options(Options {
+        palm_surface: false,
+        ..h.options()
+    });
     h.update();
     let a = h.deformed().to_vec();
-    h.set_option("palmSurface", 1.0).unwrap();
+    h.set_options(Options {
+        palm_surface: true,
+        ..h.options()
+    });
     h.update();
     (a, h.deformed().to_vec())
 }
@@ -186,13 +193,19 @@ fn a_palm_line_is_dormant_flat_and_follows_palm_line_depth() {
                 }
                 (
                     (with - without).length(),
-                    h.palm().joint_activation(h.angles()),
+                    h.palm().joint_activation(&h.posed().bends),
                 )
             };
         // The palm stage alone: folding and the collision response come
         // after it and would move this vertex too.
-        h.set_option("foldAtJoints", 0.0).unwrap();
-        h.set_option("resolveCollisions", 0.0).unwrap();
+        h.set_options(Options {
+            fold_at_joints: false,
+            ..h.options()
+        });
+        h.set_options(Options {
+            resolve_collisions: false,
+            ..h.options()
+        });
         let (flat, _) = offset(&mut h, Some("flat"), None);
         assert!(flat < 1e-6, "{name}: line depth {flat} at flat");
         let (fist, act) = offset(&mut h, Some("fist"), None);

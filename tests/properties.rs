@@ -12,6 +12,8 @@ use std::sync::OnceLock;
 use glam::Vec3;
 use proptest::prelude::*;
 use sweephand::hand::baseline::skinning::Method;
+use sweephand::hand::pipeline::Options;
+use sweephand::hand::stages::collide::Settings;
 use sweephand::hand::{Hand, Side};
 
 fn base() -> &'static Hand {
@@ -77,7 +79,7 @@ proptest! {
         dof in 0usize..24,
     ) {
         let mut h = base().clone();
-        h.set_option("resolveCollisions", 0.0).unwrap();
+        h.set_options(Options { resolve_collisions: false, ..h.options() });
         nudge(&mut h, &fractions, dof)?;
     }
 
@@ -119,7 +121,7 @@ proptest! {
             match op {
                 0 => { let _ = h.set_angle(names[k as usize % names.len()], x); }
                 1 => { let _ = h.set_preset(Hand::preset_names()[k as usize % Hand::preset_names().len()]); }
-                2 => { let _ = h.set_option(["palmSurface", "foldAtJoints", "resolveCollisions", "sphereSpacing", "planeStep"][k as usize % 5], x); }
+                2 => { let _ = set_option(&mut h, k, x); }
                 3 => h.set_method(Method::ALL[k as usize % 3]),
                 4 => { let _ = h.add_palm_line(&[0.2, 0.3, x, 0.5, 0.7, 0.6], 0.004, 0.001); }
                 5 => { let _ = h.remove_palm_line(u32::from(k)); }
@@ -223,4 +225,31 @@ fn the_push_limit_eases_in_with_its_overlap() {
         1.298_486_5,
     ];
     continuous(base().clone(), pose, 3).unwrap();
+}
+
+/// One of the pipeline's options, chosen by `k`, set from `x`.
+fn set_option(h: &mut Hand, k: u8, x: f32) -> Result<(), sweephand::hand::HandError> {
+    let (o, s) = (h.options(), h.collision_settings());
+    match k % 5 {
+        0 => h.set_options(Options {
+            palm_surface: x != 0.0,
+            ..o
+        }),
+        1 => h.set_options(Options {
+            fold_at_joints: x != 0.0,
+            ..o
+        }),
+        2 => h.set_options(Options {
+            resolve_collisions: x != 0.0,
+            ..o
+        }),
+        3 => {
+            return h.set_collision_settings(Settings {
+                sphere_spacing: x,
+                ..s
+            })
+        }
+        _ => return h.set_collision_settings(Settings { plane_step: x, ..s }),
+    }
+    Ok(())
 }

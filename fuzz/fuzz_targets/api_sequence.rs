@@ -6,6 +6,8 @@
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
+use sweephand::hand::pipeline::Options;
+use sweephand::hand::stages::collide::Settings;
 use sweephand::hand::stages::collide::Shape;
 use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::{Hand, Side};
@@ -46,7 +48,6 @@ impl Bytes<'_> {
     }
 }
 
-const OPTIONS: [&str; 6] = ["palmSurface", "foldAtJoints", "resolveCollisions", "sphereSpacing", "planeStep", "nope"];
 
 fuzz_target!(|data: &[u8]| {
     let mut h = hand().clone();
@@ -71,8 +72,15 @@ fuzz_target!(|data: &[u8]| {
                     let _ = h.set_preset(presets.get(i).copied().unwrap_or("fists"));
                 }
                 2 => {
-                    let i = b.u8()? as usize % OPTIONS.len();
-                    let _ = h.set_option(OPTIONS[i], b.num(0.2)?);
+                    let (o, s) = (h.options(), h.collision_settings());
+                    let x = b.num(0.2)?;
+                    match b.u8()? % 5 {
+                        0 => h.set_options(Options { palm_surface: x != 0.0, ..o }),
+                        1 => h.set_options(Options { fold_at_joints: x != 0.0, ..o }),
+                        2 => h.set_options(Options { resolve_collisions: x != 0.0, ..o }),
+                        3 => { let _ = h.set_collision_settings(Settings { sphere_spacing: x, ..s }); }
+                        _ => { let _ = h.set_collision_settings(Settings { plane_step: x, ..s }); }
+                    }
                 }
                 3 => h.set_method(Method::ALL[b.u8()? as usize % 3]),
                 4 => {

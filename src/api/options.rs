@@ -3,16 +3,15 @@
 //! This file owns the names ([`NAMES`]) and maps each to a field of the
 //! core's typed options: the switches are fields of [`Options`], the
 //! collision spacing and step fields of [`Settings`]. [`get`] reads them
-//! with `Hand::options` and `Collisions::settings`; [`set`] changes one
-//! field and hands the whole struct to `set_switches` or
-//! `set_collision_settings`, the only two functions here that write to the
-//! core.
+//! with `Hand::options` and `Hand::collision_settings`; [`set`] changes one
+//! field and hands the whole struct to `Hand::set_options` or
+//! `Hand::set_collision_settings`.
 
 use wasm_bindgen::prelude::*;
 
 use super::args::{string_arg, type_name};
 use super::{js_err, JsHand};
-use crate::hand::facade::Options;
+use crate::hand::pipeline::Options;
 use crate::hand::stages::collide::Settings;
 use crate::hand::{Hand, HandError};
 
@@ -61,7 +60,7 @@ impl Named {
 /// The value of option `name`; a switch reads as 0 (off) or 1 (on).
 pub(crate) fn get(hand: &Hand, name: &str) -> Result<f32, HandError> {
     let option = Named::parse(name)?;
-    let (switches, settings) = (hand.options(), hand.collisions().settings());
+    let (switches, settings) = (hand.options(), hand.collision_settings());
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     Ok(match option {
         Named::PalmSurface => flag(switches.palm_surface),
@@ -81,7 +80,7 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
         return Err(HandError::NotFinite(format!("option {name} = {value}")));
     }
     let option = Named::parse(name)?;
-    let (switches, settings) = (hand.options(), hand.collisions().settings());
+    let (switches, settings) = (hand.options(), hand.collision_settings());
     let on = value != 0.0;
     match option {
         Named::PalmSurface => set_switches(
@@ -107,6 +106,7 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
         ),
         Named::SphereSpacing => set_collision_settings(
             hand,
+            name,
             Settings {
                 sphere_spacing: value,
                 ..settings
@@ -114,6 +114,7 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
         ),
         Named::PlaneStep => set_collision_settings(
             hand,
+            name,
             Settings {
                 plane_step: value,
                 ..settings
@@ -122,31 +123,19 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
     }
 }
 
-// The two writes to the core. The core takes an option by name, one a call
-// (`Hand::set_option`), so each hands over its struct field by field; where
-// the core takes the typed structs, each is one call to it.
-
 /// Makes `o` the hand's switches.
 fn set_switches(hand: &mut Hand, o: Options) -> Result<(), HandError> {
-    let flag = |on: bool| if on { 1.0 } else { 0.0 };
-    hand.set_option("palmSurface", flag(o.palm_surface))?;
-    hand.set_option("foldAtJoints", flag(o.fold_at_joints))?;
-    hand.set_option("resolveCollisions", flag(o.resolve_collisions))
+    hand.set_options(o);
+    Ok(())
 }
 
-/// Makes `s` the hand's collision settings, rebuilding the primitives even
-/// when `s` is what the hand has. `set` changes one field at a time; that
-/// field goes first, so a value out of range changes nothing.
-fn set_collision_settings(hand: &mut Hand, s: Settings) -> Result<(), HandError> {
-    let old = hand.collisions().settings();
-    let step_changed = s.plane_step != old.plane_step;
-    if step_changed {
-        hand.set_option("planeStep", s.plane_step)?;
-    }
-    if !step_changed || s.sphere_spacing != old.sphere_spacing {
-        hand.set_option("sphereSpacing", s.sphere_spacing)?;
-    }
-    Ok(())
+/// Makes `s` the hand's collision settings (rebuilding the primitives),
+/// naming the option a refused value was given for.
+fn set_collision_settings(hand: &mut Hand, name: &str, s: Settings) -> Result<(), HandError> {
+    hand.set_collision_settings(s).map_err(|e| match e {
+        HandError::InvalidArgument(why) => HandError::InvalidArgument(format!("{name}: {why}")),
+        other => other,
+    })
 }
 
 #[wasm_bindgen(js_class = Hand)]

@@ -17,19 +17,10 @@ use crate::hand::model::mesh::{Material, Mesh};
 use crate::hand::model::skeleton::{RestJoints, Rig, Side, BONE_COUNT};
 use crate::hand::pipeline::{Options, Pipeline, Posed};
 use crate::hand::stages::binding::Bindings;
-use crate::hand::stages::collide::{Collisions, Contact, Object, Shape};
+use crate::hand::stages::collide::{Collisions, Contact, Object, Settings, Shape};
 use crate::hand::stages::fold::Folding;
 use crate::hand::stages::palm::{self, Palm, PalmLine};
 use crate::hand::stages::sweep::Sweep;
-
-/// Names accepted by [`Hand::set_option`] and [`Hand::option`].
-pub const OPTION_NAMES: [&str; 5] = [
-    "palmSurface",
-    "foldAtJoints",
-    "resolveCollisions",
-    "sphereSpacing",
-    "planeStep",
-];
 
 /// Default width (half-width of the valley) and depth of the default hand's
 /// creases, metres.
@@ -242,7 +233,7 @@ impl Hand {
         dof::dof_index(name).ok_or_else(|| HandError::UnknownName {
             kind: "DOF",
             name: name.to_string(),
-            hint: "names look like \"index.mcp.flex\"; see dofNames()".into(),
+            hint: "names are <finger>.<joint>.<axis>, like \"index.mcp.flex\"".into(),
         })
     }
 
@@ -373,47 +364,27 @@ impl Hand {
         self.pipeline.options
     }
 
-    /// Sets an option by name (see [`OPTION_NAMES`]); booleans are given as
-    /// 0 (off) or any other number (on); `sphereSpacing` is metres between
-    /// collision spheres along a digit and `planeStep` the step of the palm
-    /// planes in `(u, v)` (changing either rebuilds the collision
-    /// primitives, keeping the objects). Takes effect at the next update.
-    pub fn set_option(&mut self, name: &str, value: f32) -> Result<(), HandError> {
-        if !value.is_finite() {
-            return Err(HandError::NotFinite(format!("option {name} = {value}")));
-        }
-        match name {
-            "palmSurface" => self.pipeline.options.palm_surface = value != 0.0,
-            "foldAtJoints" => self.pipeline.options.fold_at_joints = value != 0.0,
-            "resolveCollisions" => self.pipeline.options.resolve_collisions = value != 0.0,
-            "sphereSpacing" | "planeStep" => {
-                let mut settings = self.pipeline.collisions.settings();
-                if name == "sphereSpacing" {
-                    settings.sphere_spacing = value;
-                } else {
-                    settings.plane_step = value;
-                }
-                let rest = Posed::rest(&self.rig);
-                self.pipeline
-                    .set_collision_settings(&self.rest, &rest, settings)?;
-                self.fitted = [None; PRESET_NAMES.len()];
-            }
-            _ => return Err(unknown_option(name)),
-        }
-        Ok(())
+    /// Sets the pipeline's switches. Takes effect at the next update.
+    pub fn set_options(&mut self, options: Options) {
+        self.pipeline.options = options;
     }
 
-    /// The value of an option (booleans as 0 or 1).
-    pub fn option(&self, name: &str) -> Result<f32, HandError> {
-        let flag = |b: bool| if b { 1.0 } else { 0.0 };
-        Ok(match name {
-            "palmSurface" => flag(self.pipeline.options.palm_surface),
-            "foldAtJoints" => flag(self.pipeline.options.fold_at_joints),
-            "resolveCollisions" => flag(self.pipeline.options.resolve_collisions),
-            "sphereSpacing" => self.pipeline.collisions.settings().sphere_spacing,
-            "planeStep" => self.pipeline.collisions.settings().plane_step,
-            _ => return Err(unknown_option(name)),
-        })
+    /// How densely the collision primitives sample the hand.
+    #[must_use]
+    pub fn collision_settings(&self) -> Settings {
+        self.pipeline.collisions.settings()
+    }
+
+    /// Rebuilds the collision primitives at other sampling intervals
+    /// (keeping the objects); out-of-range settings are refused, leaving
+    /// the hand as it was. Presets are fitted again. Takes effect at the
+    /// next update.
+    pub fn set_collision_settings(&mut self, settings: Settings) -> Result<(), HandError> {
+        let rest = Posed::rest(&self.rig);
+        self.pipeline
+            .set_collision_settings(&self.rest, &rest, settings)?;
+        self.fitted = [None; PRESET_NAMES.len()];
+        Ok(())
     }
 
     /// The fold planes.
@@ -642,13 +613,5 @@ impl Hand {
         self.posed
             .pose_twisted(&self.rig, &self.angles, bone, angle);
         self.pipeline.run(&self.rest, &self.posed);
-    }
-}
-
-fn unknown_option(name: &str) -> HandError {
-    HandError::UnknownName {
-        kind: "option",
-        name: name.to_string(),
-        hint: format!("options are {}", OPTION_NAMES.join(", ")),
     }
 }

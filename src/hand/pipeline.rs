@@ -11,7 +11,7 @@ use glam::{Quat, Vec3, Vec3A};
 use crate::geom::Frame;
 use crate::hand::baseline::skinning::{Method, Skinning};
 use crate::hand::error::HandError;
-use crate::hand::model::dof::Pose;
+use crate::hand::model::dof::{Bends, Pose};
 use crate::hand::model::mesh::{compute_normals, Mesh, WeldMap};
 use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, JOINT_COUNT};
 use crate::hand::stages::binding::{self, Bindings};
@@ -27,6 +27,8 @@ use crate::hand::stages::sweep::Sweep;
 pub struct Posed {
     /// The joint angles, in the order of [`crate::hand::model::dof::DOFS`].
     pub angles: Pose,
+    /// How bent each joint is.
+    pub bends: Bends,
     /// Bone frames (see [`BONE_COUNT`]).
     pub frames: [Frame; BONE_COUNT],
     /// Joint centres, in the order of [`crate::hand::JointId`].
@@ -43,6 +45,7 @@ impl Posed {
     pub fn rest(rig: &Rig) -> Posed {
         let mut posed = Posed {
             angles: rig.rest_pose,
+            bends: Bends::new(&rig.rest_pose, &rig.rest_pose),
             frames: [Frame::IDENTITY; BONE_COUNT],
             joints: [Vec3::ZERO; JOINT_COUNT],
             sweeps: Digit::ALL.map(|d| Sweep::new(rig, d)),
@@ -55,6 +58,7 @@ impl Posed {
     /// Poses the skeleton and the sweeps at `angles`. Allocates nothing.
     pub fn pose(&mut self, rig: &Rig, angles: &Pose) {
         self.angles = *angles;
+        self.bends = Bends::new(angles, &rig.rest_pose);
         rig.pose(angles, &mut self.frames, &mut self.joints);
         self.follow(rig);
     }
@@ -65,6 +69,7 @@ impl Posed {
     /// twisted limb.
     pub fn pose_twisted(&mut self, rig: &Rig, angles: &Pose, bone: usize, angle: f32) {
         self.angles = *angles;
+        self.bends = Bends::new(angles, &rig.rest_pose);
         rig.pose(angles, &mut self.frames, &mut self.joints);
         if bone < BONE_COUNT && angle.is_finite() {
             let base = self.frames[bone];
@@ -156,7 +161,7 @@ impl Pipeline {
             &mut rest_normals,
         );
         let palm = Palm::new(mesh, rig, &bindings, &rest_normals)?;
-        let folding = Folding::new(rig, &rest.sweeps, &bindings);
+        let folding = Folding::new(&rest.sweeps, &bindings);
         let collisions = Collisions::new(
             &mesh.positions,
             &rest.sweeps,

@@ -31,7 +31,7 @@
 //! A hand whose modelled rest pose lies outside a limit gets that limit
 //! widened to include it, so that the `rest` preset is always reachable.
 
-use crate::hand::model::skeleton::Digit;
+use crate::hand::model::skeleton::{Digit, BONE_COUNT, BONE_START};
 
 /// The joint a DOF belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -145,6 +145,56 @@ pub fn find(digit: Digit, joint: Joint, axis: Axis) -> Option<usize> {
 
 /// Joint angles in radians, one per entry of [`DOFS`].
 pub type Pose = [f32; DOF_COUNT];
+
+/// The DOF that closes joint `k` of `digit` (an index into
+/// [`Digit::joints`]): its flexion, or at the thumb's CMC its palmar
+/// abduction (the paper's `Ang(ThumbCMC)`). `None` where the joint has no
+/// such DOF (the index and middle fingers' CMC).
+#[must_use]
+pub fn closing_dof(digit: Digit, k: usize) -> Option<usize> {
+    let joints: &[Joint] = if digit == Digit::Thumb {
+        &[Joint::Cmc, Joint::Mcp, Joint::Ip]
+    } else {
+        &[Joint::Cmc, Joint::Mcp, Joint::Pip, Joint::Dip]
+    };
+    let joint = *joints.get(k)?;
+    let axis = if digit == Digit::Thumb && joint == Joint::Cmc {
+        Axis::Abd
+    } else {
+        Axis::Flex
+    };
+    find(digit, joint, axis)
+}
+
+/// How bent every joint is: the angle of its closing DOF
+/// ([`closing_dof`]) past the rest pose, radians, one value a bone (for the
+/// joint where the bone starts, in the order of
+/// [`crate::hand::model::skeleton::BONE_START`]). The palm surface, the
+/// folds and the collision culling all read this one measure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bends([f32; BONE_COUNT]);
+
+impl Bends {
+    /// The bends of `pose` from `rest`.
+    #[must_use]
+    pub fn new(pose: &Pose, rest: &Pose) -> Bends {
+        let mut out = [0.0; BONE_COUNT];
+        for d in Digit::ALL {
+            for k in 0..d.joints().len() - 1 {
+                if let Some(i) = closing_dof(d, k) {
+                    out[BONE_START[d.index()] + k] = pose[i] - rest[i];
+                }
+            }
+        }
+        Bends(out)
+    }
+
+    /// The bend of joint `k` of `digit` (an index into [`Digit::joints`]).
+    #[must_use]
+    pub fn at(&self, digit: Digit, k: usize) -> f32 {
+        self.0[BONE_START[digit.index()] + k]
+    }
+}
 
 /// Names of the presets, `rest` first. `rest` is the pose the mesh was
 /// modelled in; the others are the same angles on every hand.

@@ -55,7 +55,7 @@ use glam::{Vec2, Vec3};
 use crate::geom::surface::SurfaceBasis;
 use crate::geom::{BSplineSurface, Frame, SurfaceInterpolation};
 use crate::hand::error::HandError;
-use crate::hand::model::dof::{self, Axis, Joint, Pose};
+use crate::hand::model::dof::{self, Bends};
 use crate::hand::model::mesh::Mesh;
 use crate::hand::model::skeleton::{Digit, JointId, Rig, BONE_START};
 use crate::hand::pipeline::Posed;
@@ -187,9 +187,9 @@ pub struct Palm {
     sign: f32,
     lines: Vec<PalmLine>,
     next_id: u32,
-    /// For PalmLineDepth and the moving paths, thumb first: the DOF, its
-    /// rest value and its maximum.
-    activation: [(usize, f32, f32); 5],
+    /// For PalmLineDepth and the moving paths, thumb first: the joint (an
+    /// index into [`Digit::joints`]) and its largest bend.
+    activation: [(usize, f32); 5],
 }
 
 fn first_hit(mesh: &Mesh, origin: Vec3, dir: Vec3) -> Option<(f32, SkinPoint)> {
@@ -420,17 +420,12 @@ impl Palm {
                 blend,
             });
         }
-        let entry = |d: Digit, joint: Joint, axis: Axis| {
-            let i = dof::find(d, joint, axis).expect("a DOF of the paper's formula");
-            (i, rest[i], dof::DOFS[i].max_deg.to_radians())
-        };
-        let activation = [
-            entry(Digit::Thumb, Joint::Cmc, Axis::Abd),
-            entry(Digit::Index, Joint::Mcp, Axis::Flex),
-            entry(Digit::Middle, Joint::Mcp, Axis::Flex),
-            entry(Digit::Ring, Joint::Mcp, Axis::Flex),
-            entry(Digit::Little, Joint::Mcp, Axis::Flex),
-        ];
+        // The paper's joints: the thumb's CMC and the fingers' MCPs.
+        let activation = Digit::ALL.map(|d| {
+            let k = if d == Digit::Thumb { 0 } else { 1 };
+            let i = dof::closing_dof(d, k).expect("a DOF of the paper's formula");
+            (k, dof::DOFS[i].max_deg.to_radians() - rest[i])
+        });
         Ok(Palm {
             hand,
             nodes,
@@ -521,17 +516,17 @@ impl Palm {
         &self.lines
     }
 
-    /// How far each joint of PalmLineDepth is bent, in `[0, 1]`: thumb CMC
-    /// (palmar abduction), then the index … little MCPs (flexion).
+    /// How far each joint of PalmLineDepth is bent, in `[0, 1]` of its
+    /// largest bend: the thumb's CMC, then the index … little MCPs.
     #[must_use]
-    pub fn joint_activation(&self, pose: &Pose) -> [f32; 5] {
-        self.activation.map(|(dof, rest, max)| {
-            if max > rest {
-                ((pose[dof] - rest) / (max - rest)).clamp(0.0, 1.0)
-            } else {
-                0.0
+    pub fn joint_activation(&self, bends: &Bends) -> [f32; 5] {
+        let mut out = [0.0; 5];
+        for (o, (d, &(k, most))) in out.iter_mut().zip(Digit::ALL.iter().zip(&self.activation)) {
+            if most > 0.0 {
+                *o = (bends.at(*d, k) / most).clamp(0.0, 1.0);
             }
-        })
+        }
+        out
     }
 
     /// The sweep weights of the palm vertices, with their mesh indices and
@@ -551,7 +546,7 @@ impl Palm {
             self.sweep_grid[i] = node.at(positions);
         }
         self.grid.copy_from_slice(&self.sweep_grid);
-        let activation = self.joint_activation(&posed.angles);
+        let activation = self.joint_activation(&posed.bends);
         for m in &self.moving {
             let s = smooth(activation[m.digit.index()]);
             let swept = self.sweep_grid[m.node];

@@ -7,7 +7,6 @@ use glam::{Vec2, Vec3};
 use super::{Collisions, Settings, MARGIN, MAX_CONTACTS, PALM_U};
 use crate::geom::surface::SurfaceBasis;
 use crate::hand::error::HandError;
-use crate::hand::model::dof::{self, Axis, Joint};
 use crate::hand::model::skeleton::Digit;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::palm::Palm;
@@ -228,21 +227,6 @@ impl Collisions {
                 .offsets
                 .push(plane_vertices.items.len() as u32);
         }
-        let flex = Digit::ALL.map(|d| {
-            let joints: [Joint; 3] = if d == Digit::Thumb {
-                [Joint::Mcp, Joint::Ip, Joint::Ip]
-            } else {
-                [Joint::Mcp, Joint::Pip, Joint::Dip]
-            };
-            let mut out = [None; 3];
-            for (k, j) in joints.iter().enumerate() {
-                if d == Digit::Thumb && k == 2 {
-                    continue;
-                }
-                out[k] = dof::find(d, *j, Axis::Flex);
-            }
-            out
-        });
         let ns = spheres.len();
         let mut allow_ss = vec![0.0; ns * ns];
         for i in 0..ns {
@@ -289,7 +273,6 @@ impl Collisions {
             next_id: 1,
             contacts: Vec::with_capacity(MAX_CONTACTS),
             dropped: 0,
-            flex,
         })
     }
 }

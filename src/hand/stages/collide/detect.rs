@@ -8,7 +8,7 @@ use super::{
     Collisions, Contact, Part, Response, CROSS_FLEX, EASE, MARGIN, MAX_CONTACTS, PALM_CODE,
     PALM_REACH_FLEX,
 };
-use crate::hand::model::dof::Pose;
+use crate::hand::model::dof::Bends;
 use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::palm::Palm;
@@ -16,12 +16,10 @@ use crate::hand::stages::smoothstep;
 use crate::hand::stages::sweep::SweepTable;
 
 impl Collisions {
-    fn flex_sum(&self, pose: &Pose, d: Digit) -> f32 {
-        self.flex[d.index()]
-            .iter()
-            .flatten()
-            .map(|&i| pose[i])
-            .sum()
+    /// How curled a digit is: the bends of its MCP, PIP and DIP (the
+    /// thumb's MCP and IP) added up.
+    fn curl(bends: &Bends, d: Digit) -> f32 {
+        (1..d.joints().len() - 1).map(|k| bends.at(d, k)).sum()
     }
 
     fn push_contact(&mut self, c: Contact) {
@@ -36,7 +34,6 @@ impl Collisions {
     /// finds the contacts. With a `response`, also gathers every overlap
     /// into it, for [`Response::apply`]. Allocates nothing.
     pub fn detect(&mut self, posed: &Posed, palm: &Palm, mut response: Option<&mut Response>) {
-        let pose = &posed.angles;
         for (i, sp) in self.spheres.iter().enumerate() {
             let table: &SweepTable = &posed.sweeps[sp.digit.index()].table;
             let (m, o) = table.frame(sp.at);
@@ -64,7 +61,7 @@ impl Collisions {
                 .fold(0.0f32, f32::max);
             bounds[k] = (c, r);
         }
-        let flex = Digit::ALL.map(|d| self.flex_sum(pose, d));
+        let flex = Digit::ALL.map(|d| Collisions::curl(&posed.bends, d));
         // Digit against digit.
         for a in 0..5 {
             for b in a + 1..5 {

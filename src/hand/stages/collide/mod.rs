@@ -58,12 +58,12 @@ pub use part::{Contact, Part, OBJECT_CODE, PALM_CODE};
 pub use respond::Response;
 pub use settings::Settings;
 
-/// A finger whose MCP, PIP and DIP flexions add up to less than this cannot
-/// reach its palm (radians).
+/// A finger whose MCP, PIP and DIP bends (past rest) add up to less than
+/// this cannot reach its palm (radians).
 pub const PALM_REACH_FLEX: f32 = 30.0 * std::f32::consts::PI / 180.0;
 
-/// Two fingers that are not neighbours touch only when one is curled this
-/// much more than the other (radians).
+/// Two fingers that are not neighbours touch only when one is curled (its
+/// bends added up) this much more than the other (radians).
 pub const CROSS_FLEX: f32 = 40.0 * std::f32::consts::PI / 180.0;
 
 /// The angle over which a pair culled by the joint angles eases back in
@@ -105,8 +105,6 @@ pub struct Collisions {
     allow_ss: Vec<f32>,
     /// The same for sphere `i` and plane `k` (`i * planes + k`).
     allow_sp: Vec<f32>,
-    /// Flexion DOFs per digit, for culling.
-    flex: [[Option<usize>; 3]; 5],
 }
 
 impl Collisions {

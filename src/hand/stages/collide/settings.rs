@@ -25,13 +25,13 @@ impl Settings {
     pub fn validate(&self) -> Result<(), HandError> {
         if !(0.0005..=0.05).contains(&self.sphere_spacing) {
             return Err(HandError::InvalidArgument(format!(
-                "sphereSpacing {} m is outside [0.0005, 0.05]",
+                "sphere spacing {} m is outside [0.0005, 0.05] m",
                 self.sphere_spacing
             )));
         }
         if !(0.02..=0.5).contains(&self.plane_step) {
             return Err(HandError::InvalidArgument(format!(
-                "planeStep {} is outside [0.02, 0.5]",
+                "plane step {} is outside [0.02, 0.5]",
                 self.plane_step
             )));
         }
