@@ -2,47 +2,104 @@
 //!
 //! The mesh carries positions, normals, triangle indices, its material
 //! ([`Hand::material`]: the loaded file's factors, or the built-in skin)
-//! and, when the input had them, its texture coordinates. Skinned, it also carries the 25-joint
-//! skeleton (WebXR joint names, rooted at the wrist), posed as the hand is,
-//! with that pose as the bind pose, and four joint weights a vertex derived
-//! from the sweep binding (the LBS/DQS baselines' weights,
-//! [`crate::hand::baseline::skinning::derived_weights`]: each sweep weight goes to the bone
-//! its `t` falls on, blended smoothly across joints, the four largest kept
-//! and normalised). Blender or three.js can then keep posing it with linear
-//! blend skinning.
+//! and, when the input had them, its texture coordinates. Skinned, it also
+//! carries the 25-joint skeleton (WebXR joint names, rooted at the wrist),
+//! posed as the hand is, with that pose as the bind pose, and four joint
+//! weights a vertex derived from the sweep binding (the LBS/DQS baselines'
+//! weights, [`crate::hand::baseline::skinning::derived_weights`]: each sweep
+//! weight goes to the bone its `t` falls on, blended smoothly across joints,
+//! the four largest kept and normalised). Blender or three.js can then keep
+//! posing it with linear blend skinning.
+//!
+//! The document is a `gltf-json` [`json::Root`], serialised by the crate;
+//! [`gltf::Glb`] writes the container (chunk headers and padding).
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
 
 use glam::{Mat4, Vec3};
+use gltf::json;
+use json::accessor::{ComponentType, GenericComponentType, Type};
+use json::buffer::Target;
+use json::mesh::{Mode, Semantic};
+use json::validation::{Checked::Valid, USize64};
+use json::Index;
 
 use crate::geom::Frame;
 use crate::hand::facade::Hand;
 use crate::hand::model::skeleton::{Digit, JointId, BONE_START, JOINT_COUNT};
 
-/// A little-endian byte buffer of bufferViews, each 4-byte aligned.
-struct Bin {
-    data: Vec<u8>,
-    views: Vec<(usize, usize, Option<u32>)>,
+/// The document being written and its one binary buffer, whose views each
+/// start on a 4-byte boundary.
+struct Document {
+    root: json::Root,
+    bin: Vec<u8>,
 }
 
-impl Bin {
-    fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.data.len() % 4 != 0 {
-            self.data.push(0);
+impl Document {
+    /// Adds `bytes` to the buffer as a view, and an accessor of `count`
+    /// elements of `ty` over it.
+    fn accessor(
+        &mut self,
+        bytes: &[u8],
+        target: Option<Target>,
+        component: ComponentType,
+        count: usize,
+        ty: Type,
+    ) -> Index<json::Accessor> {
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
         }
-        self.views.push((self.data.len(), bytes.len(), target));
-        self.data.extend_from_slice(bytes);
-        self.views.len() - 1
+        let view = self.root.push(json::buffer::View {
+            buffer: Index::new(0),
+            byte_length: USize64::from(bytes.len()),
+            byte_offset: Some(USize64::from(self.bin.len())),
+            byte_stride: None,
+            name: None,
+            target: target.map(Valid),
+            extensions: None,
+            extras: Default::default(),
+        });
+        self.bin.extend_from_slice(bytes);
+        self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64::from(count),
+            component_type: Valid(GenericComponentType(component)),
+            extensions: None,
+            extras: Default::default(),
+            type_: Valid(ty),
+            min: None,
+            max: None,
+            name: None,
+            normalized: false,
+            sparse: None,
+        })
+    }
+
+    /// Float vertex attributes: `N` floats each.
+    fn floats<const N: usize>(&mut self, values: &[[f32; N]], ty: Type) -> Index<json::Accessor> {
+        let bytes: Vec<u8> = values
+            .iter()
+            .flatten()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        self.accessor(
+            &bytes,
+            Some(Target::ArrayBuffer),
+            ComponentType::F32,
+            values.len(),
+            ty,
+        )
     }
 }
 
-fn f32_bytes(v: impl IntoIterator<Item = f32>) -> Vec<u8> {
-    v.into_iter().flat_map(f32::to_le_bytes).collect()
-}
-
-fn num(x: f32) -> String {
+/// `x`, or 0 where it is not finite (JSON has no NaN or infinity).
+fn finite(x: f32) -> f32 {
     if x.is_finite() {
-        format!("{x}")
+        x
     } else {
-        "0".into()
+        0.0
     }
 }
 
@@ -80,194 +137,191 @@ fn parent(j: JointId) -> Option<JointId> {
     None
 }
 
-/// Four joints and weights a vertex (see the module docs), flat.
-fn skin_weights(hand: &Hand) -> (Vec<u8>, Vec<f32>) {
-    let w = crate::hand::baseline::skinning::derived_weights(
-        hand.bindings(),
-        hand.sweeps(),
-        hand.vertex_count(),
-    );
-    (
-        w.joints.iter().flatten().copied().collect(),
-        w.weights.iter().flatten().copied().collect(),
-    )
+/// The node of joint `j`: node 0 is the mesh, joints follow in
+/// [`JointId::index`] order.
+fn joint_node(j: JointId) -> Index<json::Node> {
+    Index::new(1 + j.index() as u32)
+}
+
+/// Adds the skeleton, posed as the hand is, and its skin; returns the skin.
+fn add_skin(doc: &mut Document, hand: &Hand) -> Index<json::Skin> {
+    let world = joint_frames(hand);
+    let ibm: Vec<[f32; 16]> = world
+        .iter()
+        .map(|f| {
+            // The inverse of a rigid frame, built as one (rotation⁻¹ and
+            // −rotation⁻¹·origin), so its last row is exactly 0 0 0 1 as
+            // glTF requires, whatever the float arithmetic (a general
+            // 4 × 4 inverse in SIMD gives 0.99999988).
+            let inv = f.rotation.inverse();
+            Mat4::from_rotation_translation(inv, -(inv * f.origin)).to_cols_array()
+        })
+        .collect();
+    let bytes: Vec<u8> = ibm.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
+    let ibm = doc.accessor(&bytes, None, ComponentType::F32, JOINT_COUNT, Type::Mat4);
+    for j in JointId::ALL {
+        let local = match parent(j) {
+            Some(p) => world[p.index()].inverse().mul(&world[j.index()]),
+            None => world[j.index()],
+        };
+        let children: Vec<Index<json::Node>> = JointId::ALL
+            .into_iter()
+            .filter(|&c| parent(c) == Some(j))
+            .map(joint_node)
+            .collect();
+        let q = local.rotation.normalize();
+        doc.root.push(json::Node {
+            name: Some(j.webxr_name().to_string()),
+            translation: Some(local.origin.to_array().map(finite)),
+            rotation: Some(json::scene::UnitQuaternion(q.to_array().map(finite))),
+            children: (!children.is_empty()).then_some(children),
+            ..Default::default()
+        });
+    }
+    doc.root.push(json::Skin {
+        extensions: None,
+        extras: Default::default(),
+        inverse_bind_matrices: Some(ibm),
+        joints: JointId::ALL.into_iter().map(joint_node).collect(),
+        name: Some("hand".into()),
+        skeleton: Some(joint_node(JointId::Wrist)),
+    })
+}
+
+/// The material's factors as glTF writes them.
+fn material(hand: &Hand) -> json::Material {
+    let m = hand.material();
+    json::Material {
+        name: Some(m.name.clone()),
+        double_sided: m.double_sided,
+        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+            base_color_factor: json::material::PbrBaseColorFactor(m.base_color.map(finite)),
+            metallic_factor: json::material::StrengthFactor(finite(m.metallic)),
+            roughness_factor: json::material::StrengthFactor(finite(m.roughness)),
+            ..Default::default()
+        },
+        ..Default::default()
+    }
 }
 
 /// The posed hand as a `.glb`; `skinned` adds the skeleton and weights.
 #[must_use]
 pub fn export_glb(hand: &Hand, skinned: bool) -> Vec<u8> {
-    let n = hand.vertex_count();
-    let mut bin = Bin {
-        data: Vec::new(),
-        views: Vec::new(),
+    let mut doc = Document {
+        root: json::Root::default(),
+        bin: Vec::new(),
     };
-    let mut accessors: Vec<String> = Vec::new();
-    let pos = hand.deformed();
-    let (lo, hi) = pos.iter().fold(
+    doc.root.asset.generator = Some(format!("sweephand {}", env!("CARGO_PKG_VERSION")));
+
+    let pos: Vec<[f32; 3]> = hand.deformed().iter().map(|p| p.to_array()).collect();
+    let (lo, hi) = hand.deformed().iter().fold(
         (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
         |(lo, hi), &p| (lo.min(p), hi.max(p)),
     );
-    let v = bin.view(
-        &f32_bytes(pos.iter().flat_map(|p| p.to_array())),
-        Some(34962),
-    );
-    accessors.push(format!(
-        r#"{{"bufferView":{v},"componentType":5126,"count":{n},"type":"VEC3","min":[{},{},{}],"max":[{},{},{}]}}"#,
-        num(lo.x), num(lo.y), num(lo.z), num(hi.x), num(hi.y), num(hi.z)
-    ));
-    let v = bin.view(&f32_bytes(hand.normals().iter().copied()), Some(34962));
-    accessors.push(format!(
-        r#"{{"bufferView":{v},"componentType":5126,"count":{n},"type":"VEC3"}}"#
-    ));
-    let mut attributes = vec![r#""POSITION":0"#.to_string(), r#""NORMAL":1"#.to_string()];
+    let position = doc.floats(&pos, Type::Vec3);
+    let bound = |v: Vec3| Some(json::Value::from(v.to_array().map(finite).to_vec()));
+    let accessor = &mut doc.root.accessors[position.value()];
+    accessor.min = bound(lo);
+    accessor.max = bound(hi);
+    let normals: Vec<[f32; 3]> = hand
+        .normals()
+        .chunks_exact(3)
+        .map(|n| [n[0], n[1], n[2]])
+        .collect();
+    let mut attributes = BTreeMap::new();
+    attributes.insert(Valid(Semantic::Positions), position);
+    attributes.insert(Valid(Semantic::Normals), doc.floats(&normals, Type::Vec3));
     if let Some(uvs) = &hand.rest_mesh().uvs {
-        let v = bin.view(&f32_bytes(uvs.iter().flat_map(|p| [p.x, p.y])), Some(34962));
-        attributes.push(format!(r#""TEXCOORD_0":{}"#, accessors.len()));
-        accessors.push(format!(
-            r#"{{"bufferView":{v},"componentType":5126,"count":{n},"type":"VEC2"}}"#
-        ));
+        let uvs: Vec<[f32; 2]> = uvs.iter().map(|t| t.to_array()).collect();
+        attributes.insert(Valid(Semantic::TexCoords(0)), doc.floats(&uvs, Type::Vec2));
     }
     let idx = hand.indices();
-    let v = bin.view(
-        &idx.iter()
-            .flat_map(|i| i.to_le_bytes())
-            .collect::<Vec<u8>>(),
-        Some(34963),
+    let bytes: Vec<u8> = idx.iter().flat_map(|i| i.to_le_bytes()).collect();
+    let indices = doc.accessor(
+        &bytes,
+        Some(Target::ElementArrayBuffer),
+        ComponentType::U32,
+        idx.len(),
+        Type::Scalar,
     );
-    let indices = accessors.len();
-    accessors.push(format!(
-        r#"{{"bufferView":{v},"componentType":5125,"count":{},"type":"SCALAR"}}"#,
-        idx.len()
-    ));
-    let mut nodes = Vec::new();
-    let mut extra = String::new();
+
     if skinned {
-        let (joints, weights) = skin_weights(hand);
-        let v = bin.view(&joints, Some(34962));
-        attributes.push(format!(r#""JOINTS_0":{}"#, accessors.len()));
-        accessors.push(format!(
-            r#"{{"bufferView":{v},"componentType":5121,"count":{n},"type":"VEC4"}}"#
-        ));
-        let v = bin.view(&f32_bytes(weights), Some(34962));
-        attributes.push(format!(r#""WEIGHTS_0":{}"#, accessors.len()));
-        accessors.push(format!(
-            r#"{{"bufferView":{v},"componentType":5126,"count":{n},"type":"VEC4"}}"#
-        ));
-        let world = joint_frames(hand);
-        let ibm: Vec<f32> = world
-            .iter()
-            .flat_map(|f| {
-                // The inverse of a rigid frame, built as one (rotation⁻¹ and
-                // −rotation⁻¹·origin), so its last row is exactly 0 0 0 1 as
-                // glTF requires, whatever the float arithmetic (a general
-                // 4 × 4 inverse in SIMD gives 0.99999988).
-                let inv = f.rotation.inverse();
-                Mat4::from_rotation_translation(inv, -(inv * f.origin)).to_cols_array()
-            })
-            .collect();
-        let v = bin.view(&f32_bytes(ibm), None);
-        let ibm_acc = accessors.len();
-        accessors.push(format!(
-            r#"{{"bufferView":{v},"componentType":5126,"count":{JOINT_COUNT},"type":"MAT4"}}"#
-        ));
-        // Node 0 is the mesh; joints are nodes 1 + JointId::index().
-        for j in JointId::ALL {
-            let local = match parent(j) {
-                Some(p) => world[p.index()].inverse().mul(&world[j.index()]),
-                None => world[j.index()],
-            };
-            let children: Vec<String> = JointId::ALL
-                .iter()
-                .filter(|&&c| parent(c) == Some(j))
-                .map(|c| (1 + c.index()).to_string())
-                .collect();
-            let q = local.rotation.normalize();
-            let t = local.origin;
-            let kids = if children.is_empty() {
-                String::new()
-            } else {
-                format!(r#","children":[{}]"#, children.join(","))
-            };
-            nodes.push(format!(
-                r#"{{"name":"{}","translation":[{},{},{}],"rotation":[{},{},{},{}]{kids}}}"#,
-                j.webxr_name(),
-                num(t.x),
-                num(t.y),
-                num(t.z),
-                num(q.x),
-                num(q.y),
-                num(q.z),
-                num(q.w)
-            ));
-        }
-        let joint_list: Vec<String> = (1..=JOINT_COUNT).map(|k| k.to_string()).collect();
-        extra = format!(
-            r#","skins":[{{"name":"hand","inverseBindMatrices":{ibm_acc},"skeleton":{},"joints":[{}]}}]"#,
-            1 + JointId::Wrist.index(),
-            joint_list.join(",")
+        let w = crate::hand::baseline::skinning::derived_weights(
+            hand.bindings(),
+            hand.sweeps(),
+            hand.vertex_count(),
+        );
+        let joints: Vec<u8> = w.joints.iter().flatten().copied().collect();
+        let joints = doc.accessor(
+            &joints,
+            Some(Target::ArrayBuffer),
+            ComponentType::U8,
+            w.joints.len(),
+            Type::Vec4,
+        );
+        attributes.insert(Valid(Semantic::Joints(0)), joints);
+        attributes.insert(
+            Valid(Semantic::Weights(0)),
+            doc.floats(&w.weights, Type::Vec4),
         );
     }
-    let mesh_node = if skinned {
-        r#"{"name":"hand","mesh":0,"skin":0}"#.to_string()
-    } else {
-        r#"{"name":"hand","mesh":0}"#.to_string()
-    };
-    let mut all_nodes = vec![mesh_node];
-    all_nodes.extend(nodes);
-    let roots = if skinned {
-        format!("0,{}", 1 + JointId::Wrist.index())
-    } else {
-        "0".into()
-    };
-    while bin.data.len() % 4 != 0 {
-        bin.data.push(0);
+    let material = doc.root.push(material(hand));
+    let mesh = doc.root.push(json::Mesh {
+        extensions: None,
+        extras: Default::default(),
+        name: Some("hand".into()),
+        primitives: vec![json::mesh::Primitive {
+            attributes,
+            extensions: None,
+            extras: Default::default(),
+            indices: Some(indices),
+            material: Some(material),
+            mode: Valid(Mode::Triangles),
+            targets: None,
+        }],
+        weights: None,
+    });
+    // Node 0 is the mesh; the skin's joints follow it (see `joint_node`).
+    let mesh_node = doc.root.push(json::Node {
+        name: Some("hand".into()),
+        mesh: Some(mesh),
+        ..Default::default()
+    });
+    let mut scene_nodes = vec![mesh_node];
+    if skinned {
+        let skin = add_skin(&mut doc, hand);
+        doc.root.nodes[mesh_node.value()].skin = Some(skin);
+        scene_nodes.push(joint_node(JointId::Wrist));
     }
-    let views: Vec<String> = bin
-        .views
-        .iter()
-        .map(|&(offset, length, target)| match target {
-            Some(t) => format!(
-                r#"{{"buffer":0,"byteOffset":{offset},"byteLength":{length},"target":{t}}}"#
-            ),
-            None => format!(r#"{{"buffer":0,"byteOffset":{offset},"byteLength":{length}}}"#),
-        })
-        .collect();
-    let m = hand.material();
-    let [r, g, b, a] = m.base_color.map(num);
-    let material = format!(
-        r#"{{"name":{},"pbrMetallicRoughness":{{"baseColorFactor":[{r},{g},{b},{a}],"metallicFactor":{},"roughnessFactor":{}}}{}}}"#,
-        gltf::json::serialize::to_string(&m.name).unwrap_or_else(|_| "\"skin\"".into()),
-        num(m.metallic),
-        num(m.roughness),
-        if m.double_sided {
-            r#","doubleSided":true"#
-        } else {
-            ""
-        }
-    );
-    let json = format!(
-        r#"{{"asset":{{"version":"2.0","generator":"sweephand {}"}},"scene":0,"scenes":[{{"nodes":[{roots}]}}],"nodes":[{}],"materials":[{material}],"meshes":[{{"name":"hand","primitives":[{{"attributes":{{{}}},"indices":{indices},"material":0,"mode":4}}]}}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{}}}]{extra}}}"#,
-        env!("CARGO_PKG_VERSION"),
-        all_nodes.join(","),
-        attributes.join(","),
-        accessors.join(","),
-        views.join(","),
-        bin.data.len()
-    );
-    let mut json = json.into_bytes();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
+    let scene = doc.root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: None,
+        nodes: scene_nodes,
+    });
+    doc.root.scene = Some(scene);
+    while doc.bin.len() % 4 != 0 {
+        doc.bin.push(0);
     }
-    let total = 12 + 8 + json.len() + 8 + bin.data.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.data.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin.data);
-    out
+    doc.root.push(json::Buffer {
+        byte_length: USize64::from(doc.bin.len()),
+        name: None,
+        uri: None,
+        extensions: None,
+        extras: Default::default(),
+    });
+
+    let json = json::serialize::to_vec(&doc.root).expect("a glTF document serialises to JSON");
+    gltf::Glb {
+        // `to_vec` writes the header from the chunks' lengths.
+        header: gltf::binary::Header {
+            magic: *b"glTF",
+            version: 2,
+            length: 0,
+        },
+        json: Cow::Owned(json),
+        bin: Some(Cow::Owned(doc.bin)),
+    }
+    .to_vec()
+    .expect("writing to a Vec cannot fail")
 }
