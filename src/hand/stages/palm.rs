@@ -4,51 +4,32 @@
 //! drawn on it (§Palm Lines).
 //!
 //! **The 54 interpolation points** form a 6 × 9 grid over the palmar skin,
-//! chosen for any hand from its skeleton: rows run from the wrist (`u = 0`)
-//! to the MCP line (`u = 1`), denser toward the fingers' branching points;
-//! columns run from the thumb side (`v = 0`) to the little-finger side
-//! (`v = 1`), one through each MCP joint and one between each pair. Each
-//! point is where a ray from the bone plane toward the palm leaves the skin,
-//! stored as a point of a skin triangle (barycentric), so it follows the
+//! chosen from the skeleton: rows from the wrist (`u = 0`) to the MCP line
+//! (`u = 1`), columns from the thumb side (`v = 0`) to the little-finger
+//! side (`v = 1`). Each is where a ray from the bone plane toward the palm
+//! leaves the skin, kept as a point of a skin triangle, so it follows the
 //! deformed skin exactly.
 //!
-//! **The 10 moving points** (Fig. 3(c)) sit in the crush area, two per
-//! finger just short of its MCP joint (rows 3 and 4 of the finger's column)
-//! and two over the thenar eminence for the thumb's CMC. A finger's two do
-//! not take their sweep-deformed positions (that is where the sweeps crush
-//! the palm): they ride rigidly with their metacarpal and rise along the
-//! palm's normal toward a predefined end position as the MCP approaches its
-//! limit, so the palm bulges locally. The thenar's two ride with the thenar
-//! flesh, which the thumb's metacarpal carries (their sweep-deformed
-//! position), and rise from there as the thumb opposes. The other 44 take their sweep-deformed positions, and the
-//! surface is re-interpolated every update at the rest parameters.
+//! **The 10 moving points** (Fig. 3(c)) sit in the crush area: two per
+//! finger short of its MCP ride with their metacarpal and rise along the
+//! palm's normal as the MCP bends; two over the thenar ride with the thenar
+//! flesh and rise as the thumb opposes. The other 44 take their
+//! sweep-deformed positions; the surface is re-interpolated every update.
 //!
-//! **Binding, Eq. (2).** Every palm vertex is projected once, at rest, onto
-//! the surface: `(u, v, d)`, and rebuilt each update as
-//! `V = S(u, v) + d N(u, v)`, with the B-spline basis values at `(u, v)`
-//! precomputed (the paper's speed-up), plus a residual: how far the sweeps'
-//! own palm is from Eq. (2) on the surface through the 54 points at their
-//! sweep-deformed positions, `V_sweep − (S₀ + d N₀)`. The residual is what a
-//! 6 × 9 surface cannot represent of the sweeps' deformation (the thenar
-//! carried by the thumb, mostly); with it, a palm none of whose joints bend
-//! is exactly the sweeps' palm, and the bulge is the smooth difference the
-//! 10 moving points make. A palm vertex is one that faces the
-//! palm side and projects inside the surface's domain.
-//!
-//! **Where we differ.** Besides the residual above, the surface's change is
-//! faded in over a band along the palm region's border, so the border shows
-//! no step.
+//! **Binding, Eq. (2).** Every palm vertex (facing the palm side, projecting
+//! inside the domain) is projected once onto the rest surface, `(u, v, d)`,
+//! and rebuilt as `V = S(u, v) + d N(u, v)` from precomputed bases, plus a
+//! residual: how far the sweeps' own palm is from Eq. (2) on the surface
+//! through the sweep-deformed points. With it a palm none of whose joints
+//! bend is exactly the sweeps' palm; the surface's change also fades in
+//! over a band at the region's border, so the border shows no step.
 //!
 //! **Palm lines** are strokes in `(u, v)` with a width and a maximum depth,
-//! a displacement map along `−N`. The depth at a vertex follows the paper's
-//! PalmLineDepth: `Depth_max × Σ (angle / max angle) × Wgt(V, S)` over the
-//! thumb's CMC (its palmar abduction) and the four MCP joints (flexion),
-//! with `Wgt` the vertex's sweep blending weight, times a smooth profile
-//! across the line's width. Angles are counted from the mesh's rest pose,
-//! `(angle − rest) / (max − rest)`, clamped to `[0, 1]`, so that the rest
-//! pose gives the modelled mesh back; for a hand modelled flat, as the
-//! paper's was, that is the paper's formula. The moving points' paths are
-//! parametrised the same way.
+//! displacing along `−N` by the paper's PalmLineDepth,
+//! `Depth_max × Σ (bend / largest bend) × Wgt(V, S)` over the thumb's CMC
+//! and the four MCPs ([`Bends`], counted from the rest pose so that rest
+//! gives the modelled mesh back), times a smooth profile across the width.
+//! The moving points' paths are parametrised the same way.
 
 use glam::{Vec2, Vec3};
 
