@@ -6,6 +6,7 @@
 
 use glam::{Vec2, Vec3, Vec3A};
 
+pub use crate::geom::weld::WeldMap;
 use crate::hand::error::HandError;
 use crate::hand::model::skeleton::JOINT_COUNT;
 
@@ -177,55 +178,6 @@ impl Mesh {
     }
 }
 
-/// Groups of vertices that share one position (UV seams), so that smooth
-/// normals can be accumulated across them.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct WeldMap {
-    /// For each vertex, the index of the first vertex with the same position.
-    pub canonical: Vec<u32>,
-    /// No two vertices share a position (`canonical[i] == i` everywhere).
-    identity: bool,
-}
-
-impl WeldMap {
-    /// Builds the map by exact position equality (seams in exported meshes
-    /// duplicate positions bit for bit).
-    #[must_use]
-    pub fn new(positions: &[Vec3]) -> Self {
-        let mut order: Vec<u32> = (0..positions.len() as u32).collect();
-        let key = |i: u32| {
-            let p = positions[i as usize];
-            (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
-        };
-        order.sort_unstable_by_key(|&i| (key(i), i));
-        let mut canonical = vec![0u32; positions.len()];
-        let mut start = 0;
-        while start < order.len() {
-            let k = key(order[start]);
-            let mut end = start + 1;
-            while end < order.len() && key(order[end]) == k {
-                end += 1;
-            }
-            let first = order[start];
-            for &i in &order[start..end] {
-                canonical[i as usize] = first;
-            }
-            start = end;
-        }
-        let identity = canonical.iter().enumerate().all(|(i, &c)| c as usize == i);
-        Self {
-            canonical,
-            identity,
-        }
-    }
-
-    /// True when no two vertices share a position.
-    #[must_use]
-    pub fn is_identity(&self) -> bool {
-        self.identity
-    }
-}
-
 /// Area-weighted smooth vertex normals of `positions`, written into `out`
 /// (three floats a vertex). Vertices that share a position (per `weld`) get
 /// the same normal. Allocates nothing: `scratch` must hold one `Vec3A` a
@@ -300,14 +252,6 @@ mod tests {
                 "vertex {i} normal {n} points inward"
             );
         }
-    }
-
-    #[test]
-    fn weld_groups_equal_positions() {
-        let w = WeldMap::new(&[Vec3::ONE, Vec3::ZERO, Vec3::ONE, Vec3::ZERO]);
-        assert_eq!(w.canonical, vec![0, 1, 0, 1]);
-        assert!(!w.is_identity());
-        assert!(WeldMap::new(&[Vec3::ONE, Vec3::ZERO]).is_identity());
     }
 
     #[test]

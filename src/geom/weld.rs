@@ -1,0 +1,106 @@
+//! Vertex welding: which vertices of a mesh share a position.
+//!
+//! Exported meshes split a vertex wherever its attributes differ (a UV
+//! seam), duplicating its position bit for bit. Welding maps every vertex to
+//! one representative of its position, so that seams can be ignored where
+//! only the shape matters (smooth normals, adjacency, regions).
+//!
+//! Positions are compared by their bits: `0.0` and `-0.0` are different
+//! positions, and a NaN coordinate matches only a NaN with the same bits.
+
+use glam::Vec3;
+
+/// For each vertex, the smallest index of a vertex whose position is
+/// bit-identical to its own (see the module docs).
+#[must_use]
+pub fn canonical(positions: &[Vec3]) -> Vec<u32> {
+    let key = |i: u32| {
+        let p = positions[i as usize];
+        (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
+    };
+    // Equal keys end up adjacent, each run in ascending index order.
+    let mut order: Vec<u32> = (0..positions.len() as u32).collect();
+    order.sort_unstable_by_key(|&i| (key(i), i));
+    let mut canonical = vec![0u32; positions.len()];
+    for run in order.chunk_by(|&a, &b| key(a) == key(b)) {
+        for &i in run {
+            canonical[i as usize] = run[0];
+        }
+    }
+    canonical
+}
+
+/// The welding of a mesh's vertices: for each vertex, the representative of
+/// its position ([`canonical`]), and whether every vertex is its own.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WeldMap {
+    /// For each vertex, the index of the first vertex with the same position.
+    pub canonical: Vec<u32>,
+    /// No two vertices share a position (`canonical[i] == i` everywhere).
+    identity: bool,
+}
+
+impl WeldMap {
+    /// Welds `positions` by exact (bitwise) position equality.
+    #[must_use]
+    pub fn new(positions: &[Vec3]) -> Self {
+        let canonical = canonical(positions);
+        let identity = canonical.iter().enumerate().all(|(i, &c)| c as usize == i);
+        Self {
+            canonical,
+            identity,
+        }
+    }
+
+    /// True when no two vertices share a position.
+    #[must_use]
+    pub fn is_identity(&self) -> bool {
+        self.identity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weld_groups_equal_positions() {
+        let w = WeldMap::new(&[Vec3::ONE, Vec3::ZERO, Vec3::ONE, Vec3::ZERO]);
+        assert_eq!(w.canonical, vec![0, 1, 0, 1]);
+        assert!(!w.is_identity());
+        assert!(WeldMap::new(&[Vec3::ONE, Vec3::ZERO]).is_identity());
+        assert!(WeldMap::new(&[]).is_identity());
+    }
+
+    #[test]
+    fn positions_compare_by_their_bits() {
+        let nan = Vec3::splat(f32::NAN);
+        let other_nan = Vec3::splat(f32::from_bits(f32::NAN.to_bits() ^ 1));
+        let p = [
+            Vec3::ZERO,
+            Vec3::new(-0.0, 0.0, 0.0),
+            Vec3::ONE,
+            Vec3::ZERO,
+            nan,
+            nan,
+            other_nan,
+            Vec3::new(0.0, -0.0, 0.0),
+            Vec3::new(-0.0, 0.0, 0.0),
+        ];
+        assert_eq!(canonical(&p), vec![0, 1, 2, 0, 4, 4, 6, 7, 1]);
+    }
+
+    #[test]
+    fn the_representative_is_the_smallest_index() {
+        // A few positions repeated in a scrambled order, against the
+        // quadratic definition.
+        let p: Vec<Vec3> = (0..200u32)
+            .map(|k| Vec3::new(((k * 37) % 11) as f32, ((k * 13) % 3) as f32, 0.5))
+            .collect();
+        let c = canonical(&p);
+        for (i, &ci) in c.iter().enumerate() {
+            let first = p.iter().position(|q| *q == p[i]).unwrap();
+            assert_eq!(ci as usize, first, "vertex {i}");
+        }
+    }
+}
