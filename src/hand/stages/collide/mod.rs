@@ -49,7 +49,7 @@ pub mod settings;
 
 use glam::Vec3;
 
-pub use crate::geom::shape::Shape;
+pub use crate::geom::sdf::Shape;
 use crate::hand::model::skeleton::Digit;
 pub use build::SphereSpec;
 use build::{Lists, PlaneSpec};

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::Collisions;
-use crate::geom::shape::Shape;
+use crate::geom::sdf::Shape;
 use crate::hand::error::HandError;
 
 /// An object with its id.
