@@ -26,7 +26,7 @@ pub(crate) const NAMES: [&str; 5] = [
 
 /// One option, in the order of [`NAMES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Named {
+enum OptionName {
     PalmSurface,
     FoldAtJoints,
     ResolveCollisions,
@@ -34,21 +34,21 @@ enum Named {
     PlaneStep,
 }
 
-impl Named {
-    const ALL: [Named; 5] = [
-        Named::PalmSurface,
-        Named::FoldAtJoints,
-        Named::ResolveCollisions,
-        Named::SphereSpacing,
-        Named::PlaneStep,
+impl OptionName {
+    const ALL: [OptionName; 5] = [
+        OptionName::PalmSurface,
+        OptionName::FoldAtJoints,
+        OptionName::ResolveCollisions,
+        OptionName::SphereSpacing,
+        OptionName::PlaneStep,
     ];
 
     /// The option called `name`, or an error that lists the names.
-    fn parse(name: &str) -> Result<Named, HandError> {
+    fn parse(name: &str) -> Result<OptionName, HandError> {
         NAMES
             .iter()
             .position(|n| *n == name)
-            .map(|i| Named::ALL[i])
+            .map(|i| OptionName::ALL[i])
             .ok_or_else(|| HandError::UnknownName {
                 kind: "option",
                 name: name.to_string(),
@@ -59,15 +59,15 @@ impl Named {
 
 /// The value of option `name`; a switch reads as 0 (off) or 1 (on).
 pub(crate) fn get(hand: &Hand, name: &str) -> Result<f32, HandError> {
-    let option = Named::parse(name)?;
+    let option = OptionName::parse(name)?;
     let (switches, settings) = (hand.options(), hand.collision_settings());
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     Ok(match option {
-        Named::PalmSurface => flag(switches.palm_surface),
-        Named::FoldAtJoints => flag(switches.fold_at_joints),
-        Named::ResolveCollisions => flag(switches.resolve_collisions),
-        Named::SphereSpacing => settings.sphere_spacing,
-        Named::PlaneStep => settings.plane_step,
+        OptionName::PalmSurface => flag(switches.palm_surface),
+        OptionName::FoldAtJoints => flag(switches.fold_at_joints),
+        OptionName::ResolveCollisions => flag(switches.resolve_collisions),
+        OptionName::SphereSpacing => settings.sphere_spacing,
+        OptionName::PlaneStep => settings.plane_step,
     })
 }
 
@@ -79,32 +79,32 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
     if !value.is_finite() {
         return Err(HandError::NotFinite(format!("option {name} = {value}")));
     }
-    let option = Named::parse(name)?;
+    let option = OptionName::parse(name)?;
     let (switches, settings) = (hand.options(), hand.collision_settings());
     let on = value != 0.0;
     match option {
-        Named::PalmSurface => set_switches(
+        OptionName::PalmSurface => set_switches(
             hand,
             Options {
                 palm_surface: on,
                 ..switches
             },
         ),
-        Named::FoldAtJoints => set_switches(
+        OptionName::FoldAtJoints => set_switches(
             hand,
             Options {
                 fold_at_joints: on,
                 ..switches
             },
         ),
-        Named::ResolveCollisions => set_switches(
+        OptionName::ResolveCollisions => set_switches(
             hand,
             Options {
                 resolve_collisions: on,
                 ..switches
             },
         ),
-        Named::SphereSpacing => set_collision_settings(
+        OptionName::SphereSpacing => set_collision_settings(
             hand,
             name,
             Settings {
@@ -112,7 +112,7 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
                 ..settings
             },
         ),
-        Named::PlaneStep => set_collision_settings(
+        OptionName::PlaneStep => set_collision_settings(
             hand,
             name,
             Settings {

@@ -1,4 +1,4 @@
 //! Fitting angles to goals: presets fitted to a hand's proportions
-//! ([`presets`]: contact poses close until the skin meets).
+//! (`presets`: contact poses close until the skin meets).
 
 pub(crate) mod presets;
