@@ -6,6 +6,7 @@
 //   3. npm run build                            the npm package into pkg/
 //   4. node --test tests/js/                    the package from Node.js
 //   5. node --test tests/browser/               the demo page in headless Chromium
+//                                               (screenshots into tests/browser/out/)
 //
 // `npm test` runs `node scripts/setup.mjs --all` first; this script assumes
 // the tools are there. Pick suites by number or name:

@@ -1,12 +1,12 @@
 // Collisions in the page: the contacts, collision-sphere, palm-plane and
 // palm-surface overlays, the grasped ball, and the fold / resolve switches.
-// Writes docs/fist-contacts.png and docs/ball.png.
+// Screenshots: fist-contacts.png, ball.png (in harness.mjs's SHOTS folder).
 //
 //   node --test tests/browser/collide.test.mjs      (after `npm run build`)
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage, settle as settlePage } from './harness.mjs';
+import { SHOTS, openPage, settle as settlePage } from './harness.mjs';
 
 // Camera turns from the viewer's framed view, made with the mouse as a
 // visitor would: yaw and pitch (radians), then a zoom factor.
@@ -170,7 +170,7 @@ test('at fist the contacts overlay draws the contacts', { timeout: 60_000 }, asy
   assert.ok(shown.red > 60 && plain.red < 20, `red contact points: ${plain.red} → ${shown.red} px`);
   assert.ok(shown.skin > area * 0.08, `the fist fills the view (${shown.skin} skin px)`);
   assert.match(await page.getByTestId('status').textContent(), new RegExp(`${list.length} contacts`));
-  await page.locator('#view').screenshot({ path: join(DOCS, 'fist-contacts.png') });
+  await page.locator('#view').screenshot({ path: join(SHOTS, 'fist-contacts.png') });
 
   await setBox('overlay-contacts', false);
   await grab('fist-off-again');
@@ -235,7 +235,7 @@ test('the ball is grasped by the thumb and at least three fingers, and let go', 
 
   await setBox('overlay-contacts', true);
   assert.equal(await page.evaluate(() => window.__sweephand.contactsDrawn), list.length);
-  await page.locator('#view').screenshot({ path: join(DOCS, 'ball.png') });
+  await page.locator('#view').screenshot({ path: join(SHOTS, 'ball.png') });
   await setBox('overlay-contacts', false);
 
   // Off: the object is gone and the previous pose is back.

@@ -3,13 +3,21 @@
 // file itself (node --test picks only *.test.mjs here).
 import assert from 'node:assert/strict';
 import { existsSync, mkdirSync } from 'node:fs';
-import { dirname, join } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-export const DOCS = join(ROOT, 'docs');
+/**
+ * The folder the browser tests write their screenshots to: tests/browser/out/
+ * (ignored by git), or SWEEPHAND_SCREENSHOTS when set. `npm run docs`
+ * (scripts/docs.mjs) runs the suite with it set to a temporary folder and
+ * copies the screenshots into docs/.
+ */
+export const SHOTS = process.env.SWEEPHAND_SCREENSHOTS
+  ? resolve(process.env.SWEEPHAND_SCREENSHOTS)
+  : join(ROOT, 'tests', 'browser', 'out');
 export const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
 export const CHROMIUM_ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
 
@@ -21,7 +29,7 @@ export const CHROMIUM_ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enab
 export async function openPage(path, viewport) {
   assert.ok(existsSync(join(ROOT, 'pkg', 'index.js')), 'pkg/ is not built: run `npm run build` first');
   assert.ok(existsSync(CHROMIUM), `${CHROMIUM} is missing: run \`node scripts/setup.mjs --chromium\``);
-  mkdirSync(DOCS, { recursive: true });
+  mkdirSync(SHOTS, { recursive: true });
   const server = await startServer({ port: 0 });
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
   const page = await browser.newPage({ viewport, deviceScaleFactor: 1 });

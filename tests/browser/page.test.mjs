@@ -3,7 +3,7 @@
 // a new page; broken or hostile fragments show a message as text and the
 // default hand), Copy link, the side and resolution selects, loading the
 // WebXR hand through the file input (and a broken file), Export .glb.
-// Writes docs/webxr-hand-{flat,fist}.png.
+// Screenshots: webxr-hand-{flat,fist}.png (in harness.mjs's SHOTS folder).
 //
 //   node --test tests/browser/page.test.mjs      (after `npm run build`)
 import assert from 'node:assert/strict';
@@ -11,7 +11,7 @@ import { randomBytes } from 'node:crypto';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, ROOT, grabSkin, openPage, settle as settlePage } from './harness.mjs';
+import { SHOTS, ROOT, grabSkin, openPage, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1000, height: 720 };
 const WEBXR_GLB = join(ROOT, 'tests', 'fixtures', 'webxr-generic-hand-right.glb');
@@ -419,13 +419,13 @@ test('the WebXR hand loads through the file input; a broken file keeps it', { ti
   await page.getByTestId('preset-flat').click();
   await settle();
   await grab('webxr-flat');
-  await page.locator('#view').screenshot({ path: join(DOCS, 'webxr-hand-flat.png') });
+  await page.locator('#view').screenshot({ path: join(SHOTS, 'webxr-hand-flat.png') });
   await page.getByTestId('preset-fist').click();
   await settle();
   assert.ok((await page.evaluate(() => window.__sweephand.hand.angle('index.mcp.flex'))) > 1);
   await grab('webxr-fist');
   assert.ok((await diff('webxr-flat', 'webxr-fist')) > 0.02, 'flat and fist look alike');
-  await page.locator('#view').screenshot({ path: join(DOCS, 'webxr-hand-fist.png') });
+  await page.locator('#view').screenshot({ path: join(SHOTS, 'webxr-hand-fist.png') });
   await page.getByTestId('overlay-handles').check();
   await settle();
 

@@ -1,11 +1,12 @@
-// Screenshots of the palm-control surface in the page (docs/palm-*.png):
-// flat and fist, sweeps alone vs the palm surface, and sketched palm lines,
-// seen from the palm side. Also checks that the surface changes the pixels,
-// and that changes made through the page's Hand show by themselves.
+// Screenshots of the palm-control surface in the page (palm-*.png, in
+// harness.mjs's SHOTS folder): flat and fist, sweeps alone vs the palm
+// surface, and sketched palm lines, seen from the palm side. Also checks
+// that the surface changes the pixels, and that changes made through the
+// page's Hand show by themselves.
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage, settle as settlePage } from './harness.mjs';
+import { SHOTS, openPage, settle as settlePage } from './harness.mjs';
 
 // From the palm side and a little below the fingers: Viewer.facePalm(), then
 // an orbit drag and the wheel (radians, and a zoom factor).
@@ -88,7 +89,7 @@ test('the palm surface changes the fist, and the shots are written', { timeout: 
     await show(opts);
     assert.equal(await page.evaluate(() => window.__sweephand.hand.getOption('palmSurface')), opts.surface ? 1 : 0);
     pixels[file] = await canvasPixels();
-    await page.locator('#view').screenshot({ path: join(DOCS, file) });
+    await page.locator('#view').screenshot({ path: join(SHOTS, file) });
   }
   const diff = (a, b) => a.reduce((n, x, i) => n + (Math.abs(x - b[i]) > 8 ? 1 : 0), 0);
   const fist = diff(pixels['palm-fist-sweeps.png'], pixels['palm-fist-surface.png']);
@@ -102,7 +103,7 @@ test('the palm surface changes the fist, and the shots are written', { timeout: 
   await show({ preset: 'fist', surface: true, lines: true });
   const lines = await canvasPixels();
   assert.ok(diff(pixels['palm-fist-surface.png'], lines) > 300, 'the palm lines do not show');
-  await page.locator('#view').screenshot({ path: join(DOCS, 'palm-fist-lines.png') });
+  await page.locator('#view').screenshot({ path: join(SHOTS, 'palm-fist-lines.png') });
   assert.equal(await page.evaluate(() => window.__sweephand.hand.palmLines().length), 4);
   assert.match(await page.getByTestId('status').textContent(), /contacts/);
   assert.equal(await page.evaluate(() => window.__sweephand.lastError), null);

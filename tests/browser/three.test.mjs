@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, openPage } from './harness.mjs';
+import { SHOTS, openPage } from './harness.mjs';
 
 let session;
 let page;
@@ -45,6 +45,6 @@ test('the three.js example draws the hand and poses it', async () => {
   assert.ok(flex > 1, `index.mcp.flex ${flex} after the fist button`);
   const fist = await skinPixels();
   assert.notEqual(fist, flat);
-  await page.screenshot({ path: join(DOCS, 'three-example.png') });
+  await page.screenshot({ path: join(SHOTS, 'three-example.png') });
   assert.deepEqual(problems, []);
 });

@@ -3,14 +3,15 @@
 // handle highlights it and dragging it bends the joint (undo, redo);
 // presets animate to the hand's own preset pose, also when clicked in a
 // hurry; orbit, zoom and reset move the camera; overlays draw and go away;
-// sketch mode draws and erases palm lines (clear, undo). Writes
-// docs/default-hand-{flat,fist}.png, docs/page-{fist,victory,overlays,sketch}.png.
+// sketch mode draws and erases palm lines (clear, undo). Screenshots:
+// default-hand-{flat,fist}.png, page-{fist,victory,overlays,sketch}.png (in
+// harness.mjs's SHOTS folder).
 //
 //   node --test tests/browser/viewer.test.mjs      (after `npm run build`)
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
-import { DOCS, assertAnglesEqual, openPage, presetAngles, settle as settlePage } from './harness.mjs';
+import { SHOTS, assertAnglesEqual, openPage, presetAngles, settle as settlePage } from './harness.mjs';
 
 const VIEWPORT = { width: 1100, height: 760 };
 
@@ -154,7 +155,7 @@ function assertNoProblems() {
   assert.deepEqual(problems, [], 'the page logged errors');
 }
 
-const shotView = (name) => page.locator('#view').screenshot({ path: join(DOCS, name) });
+const shotView = (name) => page.locator('#view').screenshot({ path: join(SHOTS, name) });
 
 /** A screenshot of the hand alone (no handles), for the README. */
 async function shotHand(name) {
@@ -164,7 +165,7 @@ async function shotHand(name) {
   await page.getByTestId('overlay-handles').check();
   await settle();
 }
-const shotPage = (name) => page.screenshot({ path: join(DOCS, name) });
+const shotPage = (name) => page.screenshot({ path: join(SHOTS, name) });
 
 // ---- tests --------------------------------------------------------------------
 
