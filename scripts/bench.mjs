@@ -22,7 +22,7 @@ const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 const QUICK = process.argv.includes('--quick');
 const ROUNDS = QUICK ? 3 : 8;
 const FRAMES = 120;
-const WEBXR = join(ROOT, '..', 'shared', 'hands', 'webxr-generic-hand-right.glb');
+const WEBXR = join(ROOT, 'tests', 'fixtures', 'webxr-generic-hand-right.glb');
 
 await init();
 

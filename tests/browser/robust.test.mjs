@@ -12,7 +12,7 @@ import { join } from 'node:path';
 import { after, before, test } from 'node:test';
 import { ROOT, assertAnglesEqual, grabSkin, openPage, presetAngles, settle } from './harness.mjs';
 
-const WEBXR = readFileSync(join(ROOT, '..', 'shared', 'hands', 'webxr-generic-hand-right.glb'));
+const WEBXR = readFileSync(join(ROOT, 'tests', 'fixtures', 'webxr-generic-hand-right.glb'));
 
 let session;
 let page;
