@@ -52,7 +52,7 @@ export function packageJson(cargo) {
       },
     },
     types: './index.d.ts',
-    bin: { sweephand: './cli.js' },
+    bin: { sweephand: 'cli.js' },
     files: [...ENTRY_FILES, ...GENERATED_FILES, 'README.md'],
     // The entry points patch the generated classes (js/guard.js).
     sideEffects: ['./index.js', './node.js'],

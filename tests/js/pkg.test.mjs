@@ -117,6 +117,34 @@ describe('package.json', () => {
     assert.ok(info.size < 2 * 1024 * 1024, `packed size ${info.size} bytes`);
   });
 
+  test('npm publish --dry-run corrects nothing and warns about nothing', () => {
+    // --offline and an unreachable registry: nothing leaves the machine, and
+    // npm still checks and normalises package.json as a publish does.
+    const r = spawnSync('npm', ['publish', '--dry-run', '--offline', '--ignore-scripts', '--registry', 'http://127.0.0.1:9/'], {
+      cwd: fileURLToPath(PKG_DIR),
+      encoding: 'utf8',
+    });
+    assert.equal(r.status, 0, r.stderr);
+    // Not being logged in is this machine's state, not the package's.
+    const warnings = `${r.stdout}\n${r.stderr}`
+      .split('\n')
+      .filter((line) => /\bwarn\b/i.test(line) && !/requires you to be logged in/.test(line));
+    assert.deepEqual(warnings, []);
+  });
+
+  test('no placeholder metadata; the bin is a shipped file', () => {
+    const strings = [];
+    const walk = (v) => (typeof v === 'string' ? strings.push(v) : v && typeof v === 'object' && Object.values(v).forEach(walk));
+    walk(pkg);
+    for (const s of strings) {
+      assert.doesNotMatch(s, /example\.(invalid|com|org|net)|localhost|\bTODO\b|your[- ]?name|placeholder/i, `package.json says ${s}`);
+    }
+    for (const target of Object.values(pkg.bin)) {
+      assert.ok(pkg.files.includes(target), `bin ${target} is not in files`);
+      assert.match(readFileSync(new URL(target, PKG_DIR), 'utf8'), /^#!\/usr\/bin\/env node\n/);
+    }
+  });
+
   test('the node condition resolves to node.js through the exports map', async () => {
     // Resolve as Node does for `import 'sweephand'` from inside the package.
     const { createRequire } = await import('node:module');
