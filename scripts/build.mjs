@@ -8,6 +8,8 @@
 //   3. copies the entry points from js/ (index.js, node.js, guard.js, index.d.ts, cli.js: the `sweephand` bin) and
 //      the package's README.md
 //   4. removes wasm-pack's pkg/.gitignore, so `npm pack` keeps the files
+//   5. rewrites the generated classes' `[Symbol.dispose]` declarations so
+//      the types compile with any TypeScript lib (portableDispose below)
 //
 // Flags: --dev builds without --release (faster, bigger, slower at run time).
 
@@ -64,6 +66,49 @@ export function packageJson(cargo) {
   return pkg;
 }
 
+/**
+ * wasm-bindgen declares `[Symbol.dispose](): void` in every class of
+ * sweephand_wasm.d.ts, which compiles only where the consumer's lib declares
+ * `Symbol.dispose` (`esnext.disposable`; not es2022, not what `tsc --strict`
+ * alone gives). This moves each one into an interface merged with its
+ * class, keyed by the `Symbol.dispose` the consumer's program declares, or
+ * by nothing where it declares none. With that lib, `using` and
+ * `hand[Symbol.dispose]()` type-check as before; without it the key is
+ * `never` and the declarations need no particular lib. The generated
+ * JavaScript, which defines the method wherever the engine has
+ * `Symbol.dispose`, is left as it is. The trailing `export {}` keeps the
+ * helper type out of the module's exports.
+ */
+export function portableDispose(dts) {
+  const classes = [];
+  let current = null;
+  const lines = dts.split('\n').filter((line) => {
+    const open = /^export class (\w+)\b/.exec(line);
+    if (open) current = open[1];
+    if (!/^\s*\[Symbol\.dispose\]\(\): void;\s*$/.test(line)) return true;
+    if (!current) throw new Error('[Symbol.dispose] declared outside a class');
+    classes.push(current);
+    return false;
+  });
+  const out = lines.join('\n');
+  const code = out.replace(/\/\*[\s\S]*?\*\//g, '').replace(/\/\/.*$/gm, '');
+  if (code.includes('Symbol.dispose')) throw new Error(`${OUT_NAME}.d.ts uses Symbol.dispose in a form the build does not rewrite`);
+  if (classes.length === 0) return dts;
+  return (
+    out.replace(/\n*$/, '\n') +
+    `
+/**
+ * \`typeof Symbol.dispose\` where the program's lib declares it
+ * (\`esnext.disposable\`, TypeScript 5.2+), \`never\` where it does not.
+ */
+type SymbolDisposeKey = typeof globalThis extends { Symbol: { dispose: infer K extends symbol } } ? K : never;
+// \`[Symbol.dispose]()\` frees the object as \`free()\` does (what \`using\`
+// calls), where the engine has \`Symbol.dispose\`.
+${classes.map((c) => `export interface ${c} extends Record<SymbolDisposeKey, () => void> {}\n`).join('')}export {};
+`
+  );
+}
+
 function main(argv) {
   const dev = argv.includes('--dev');
   const started = Date.now();
@@ -98,6 +143,8 @@ function main(argv) {
   // The package's own README (for its users), not the repository's (for developers).
   copyFileSync(join(ROOT, 'js', 'README.md'), join(PKG, 'README.md'));
   rmSync(join(PKG, '.gitignore'), { force: true });
+  const dts = join(PKG, `${OUT_NAME}.d.ts`);
+  writeFileSync(dts, portableDispose(readFileSync(dts, 'utf8')));
 
   const wasmKiB = statSync(join(PKG, `${OUT_NAME}_bg.wasm`)).size / 1024;
   console.log(

@@ -1,10 +1,13 @@
 // The package's TypeScript declarations, as a TypeScript user sees them:
-// `import init, { Hand } from 'sweephand'` resolved through the exports map
-// ("types" condition) with moduleResolution nodenext, checked by tsc.
+// `import init, { Hand } from 'sweephand'` checked by tsc (TypeScript from
+// devDependencies) with library checking on (no skipLibCheck) and no
+// particular lib asked for: a tsconfig for es2022 with nodenext
+// resolution, the tsconfig.json `tsc --init` writes, and no tsconfig at all
+// (`tsc --strict`, which reads the package's "types" field).
 
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -66,13 +69,57 @@ void main;
 Hand.default({ side: 'middle' });
 `;
 
-test('the .d.ts files type-check for a TypeScript user (tsc, nodenext)', { timeout: 120_000 }, () => {
+// `using` and Symbol.dispose, for a program whose lib declares them (what
+// `tsc --init` writes targets esnext, whose default lib does).
+const USING = `
+import { Hand } from 'sweephand';
+export function scoped(): number {
+  using hand = Hand.default({ resolution: 1000 });
+  const d: Disposable = hand;
+  void d;
+  const other = Hand.default({ resolution: 1000 });
+  other[Symbol.dispose]();
+  return hand.vertexCount;
+}
+`;
+
+// No async functions or Promise values: with no tsconfig the target is ES5,
+// whose lib has no Promise constructor.
+const PLAIN = `
+import init, { Hand } from 'sweephand';
+init().then(function () {
+  const hand: Hand = Hand.default({ side: 'right' });
+  hand.setPreset('fist');
+  hand.update();
+  const p: Float32Array = hand.positions();
+  console.log(p.length / 3);
+  hand.free();
+});
+`;
+
+/**
+ * Makes a project in a temporary folder (the built pkg/ as
+ * node_modules/sweephand), lets `setup(dir)` add its tsconfig, and runs tsc
+ * there with `args`; asserts it reports nothing.
+ */
+function typeCheck(sources, args, setup = () => {}) {
   const dir = mkdtempSync(join(tmpdir(), 'sweephand-types-'));
   try {
     mkdirSync(join(dir, 'node_modules'));
     symlinkSync(PKG, join(dir, 'node_modules', 'sweephand'), 'dir');
     writeFileSync(join(dir, 'package.json'), JSON.stringify({ name: 'consumer', type: 'module', private: true }));
-    writeFileSync(join(dir, 'consumer.ts'), CONSUMER);
+    for (const [name, text] of Object.entries(sources)) writeFileSync(join(dir, name), text);
+    setup(dir);
+    // --preserveSymlinks: the package is read as node_modules/sweephand, not as pkg/.
+    const r = spawnSync(process.execPath, [TSC, '--noEmit', '--preserveSymlinks', ...args], { cwd: dir, encoding: 'utf8' });
+    assert.equal(r.status, 0, `tsc ${args.join(' ')} found errors:\n${r.stdout}${r.stderr}`);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+test('the .d.ts files type-check for es2022 with nodenext, no esnext.disposable', { timeout: 120_000 }, () => {
+  typeCheck({ 'consumer.ts': CONSUMER }, ['-p', '.'], (dir) =>
     writeFileSync(
       join(dir, 'tsconfig.json'),
       JSON.stringify({
@@ -80,19 +127,29 @@ test('the .d.ts files type-check for a TypeScript user (tsc, nodenext)', { timeo
           target: 'es2022',
           module: 'nodenext',
           moduleResolution: 'nodenext',
-          // wasm-bindgen's classes declare [Symbol.dispose]() (TypeScript >= 5.2).
-          lib: ['es2022', 'esnext.disposable', 'dom'],
+          lib: ['es2022', 'dom'],
           strict: true,
-          noEmit: true,
           skipLibCheck: false,
-          preserveSymlinks: true,
         },
         files: ['consumer.ts'],
       }),
-    );
-    const r = spawnSync(process.execPath, [TSC, '-p', dir], { encoding: 'utf8' });
-    assert.equal(r.status, 0, `tsc found errors:\n${r.stdout}${r.stderr}`);
-  } finally {
-    rmSync(dir, { recursive: true, force: true });
-  }
+    ),
+  );
+});
+
+test('the .d.ts files type-check with the tsconfig.json `tsc --init` writes, skipLibCheck off', { timeout: 120_000 }, () => {
+  typeCheck({ 'consumer.ts': CONSUMER, 'using.ts': USING }, ['-p', '.'], (dir) => {
+    const r = spawnSync(process.execPath, [TSC, '--init'], { cwd: dir, encoding: 'utf8' });
+    assert.equal(r.status, 0, `tsc --init failed:\n${r.stdout}${r.stderr}`);
+    const path = join(dir, 'tsconfig.json');
+    const config = readFileSync(path, 'utf8');
+    // The file is JSON with comments; skipLibCheck is its one setting changed here.
+    const off = config.replace(/"skipLibCheck":\s*true/, '"skipLibCheck": false');
+    assert.notEqual(off, config, `tsc --init wrote no "skipLibCheck": true to turn off:\n${config}`);
+    writeFileSync(path, off);
+  });
+});
+
+test('the .d.ts files type-check with no tsconfig: tsc --strict', { timeout: 120_000 }, () => {
+  typeCheck({ 'consumer.ts': PLAIN }, ['--strict', 'consumer.ts']);
 });
