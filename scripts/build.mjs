@@ -6,7 +6,7 @@
 //   2. replaces wasm-pack's pkg/package.json with the package's own
 //      (version from Cargo.toml, one exports map for browsers and Node)
 //   3. copies the entry points from js/ (index.js, node.js, guard.js, index.d.ts, cli.js: the `sweephand` bin) and
-//      the package's README.md
+//      the package's README.md and the licence files
 //   4. removes wasm-pack's pkg/.gitignore, so `npm pack` keeps the files
 //   5. rewrites the generated classes' `[Symbol.dispose]` declarations so
 //      the types compile with any TypeScript lib (portableDispose below)
@@ -21,6 +21,8 @@ import { fileURLToPath } from 'node:url';
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 const PKG = join(ROOT, 'pkg');
 const OUT_NAME = 'sweephand_wasm';
+/** The crate's licences (MIT OR Apache-2.0), shipped with the package. */
+const LICENSE_FILES = ['LICENSE-MIT', 'LICENSE-APACHE'];
 const ENTRY_FILES = ['index.js', 'node.js', 'guard.js', 'index.d.ts', 'cli.js'];
 const GENERATED_FILES = [`${OUT_NAME}.js`, `${OUT_NAME}.d.ts`, `${OUT_NAME}_bg.wasm`, `${OUT_NAME}_bg.wasm.d.ts`];
 
@@ -55,7 +57,7 @@ export function packageJson(cargo) {
     },
     types: './index.d.ts',
     bin: { sweephand: 'cli.js' },
-    files: [...ENTRY_FILES, ...GENERATED_FILES, 'README.md'],
+    files: [...ENTRY_FILES, ...GENERATED_FILES, 'README.md', ...LICENSE_FILES],
     // The entry points patch the generated classes (js/guard.js).
     sideEffects: ['./index.js', './node.js'],
     engines: { node: '>=18' },
@@ -142,6 +144,7 @@ function main(argv) {
   for (const f of ENTRY_FILES) copyFileSync(join(ROOT, 'js', f), join(PKG, f));
   // The package's own README (for its users), not the repository's (for developers).
   copyFileSync(join(ROOT, 'js', 'README.md'), join(PKG, 'README.md'));
+  for (const f of LICENSE_FILES) copyFileSync(join(ROOT, f), join(PKG, f));
   rmSync(join(PKG, '.gitignore'), { force: true });
   const dts = join(PKG, `${OUT_NAME}.d.ts`);
   writeFileSync(dts, portableDispose(readFileSync(dts, 'utf8')));

@@ -98,6 +98,7 @@ describe('package.json', () => {
       assert.doesNotThrow(() => readFileSync(new URL(f, PKG_DIR)), `files lists ${f}, which is missing`);
     }
     assert.ok(pkg.files.includes('sweephand_wasm_bg.wasm'));
+    for (const licence of ['LICENSE-MIT', 'LICENSE-APACHE']) assert.ok(pkg.files.includes(licence), `${licence} is not shipped`);
   });
 
   test('no .gitignore in pkg/ (npm pack would drop everything)', async () => {
