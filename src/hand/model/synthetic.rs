@@ -73,7 +73,8 @@ pub fn mesh(j: &RestJoints) -> Mesh {
                 for k in 0..RING {
                     let (a0, a1) = (base + s * RING + k, base + s * RING + (k + 1) % RING);
                     let (b0, b1) = (a0 + RING, a1 + RING);
-                    indices.extend_from_slice(&[a0, b0, a1, a1, b0, b1]);
+                    // Counter-clockwise seen from outside the tube.
+                    indices.extend_from_slice(&[a0, a1, b0, a1, b1, b0]);
                 }
             }
         }
@@ -93,7 +94,9 @@ pub fn mesh(j: &RestJoints) -> Mesh {
     }
     for iy in 0..N - 1 {
         for ix in 0..N - 1 {
-            // Side 0 faces the palm (+z), side 1 the back: wound oppositely.
+            // Side 0 faces the palm (+z), side 1 the back: wound oppositely
+            // (x falls as ix grows, so counter-clockwise seen from +z runs
+            // p00 → p11 → p10).
             for side in 0..2 {
                 let at = |x: u32, y: u32| base + 2 * (y * N + x) + side;
                 let (p00, p10, p01, p11) = (
@@ -103,9 +106,9 @@ pub fn mesh(j: &RestJoints) -> Mesh {
                     at(ix + 1, iy + 1),
                 );
                 if side == 0 {
-                    indices.extend_from_slice(&[p00, p10, p11, p00, p11, p01]);
-                } else {
                     indices.extend_from_slice(&[p00, p11, p10, p00, p01, p11]);
+                } else {
+                    indices.extend_from_slice(&[p00, p10, p11, p00, p11, p01]);
                 }
             }
         }

@@ -346,3 +346,293 @@ pub fn reconstruct(bindings: &Bindings, posed: &Posed, out: &mut [Vec3]) {
         *o = acc.into();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::model::skeleton::{JointId, RestJoints, Rig, Side};
+    use crate::hand::model::synthetic;
+    use crate::hand::Hand;
+    use glam::Quat;
+
+    /// Lengths along a straight middle finger from the wrist: wrist → CMC,
+    /// the metacarpal, the proximal, middle and distal phalanges.
+    const STRAIGHT: [f32; 5] = [0.02, 0.066, 0.047, 0.028, 0.021];
+
+    /// The synthetic hand with its middle finger on the `y` axis through the
+    /// wrist. Every key frame of that sweep lies on the line with the hand's
+    /// orientation, so `T(t) = t L ŷ` (an interpolating cubic B-spline
+    /// reproduces linear data, and on a straight sweep the chord-length
+    /// parameter of a point is its arc length over the length `L`) and
+    /// `R(t)` is constant.
+    fn straight_joints() -> RestJoints {
+        let mut j = synthetic::joints();
+        let mut y = 0.0;
+        for (id, l) in Digit::Middle.joints().iter().zip(STRAIGHT) {
+            y += l;
+            j.positions[id.index()] = Vec3::new(0.0, y, 0.0);
+        }
+        j
+    }
+
+    fn straight_length() -> f32 {
+        STRAIGHT.iter().sum()
+    }
+
+    /// The point at height `z` along the straight middle finger, at radius
+    /// `r` and angle `θ` in its cross-section. The sweep's `x` (palm side)
+    /// is the hand's `z` and its `y` the hand's `x`, so Eq. (1)'s
+    /// `[r cos θ, r sin θ, 0]` is `(r sin θ, z, r cos θ)` in the world.
+    fn on_cylinder(z: f32, r: f32, theta: f32) -> Vec3 {
+        Vec3::new(r * theta.sin(), z, r * theta.cos())
+    }
+
+    /// `(z, r, θ)` over the straight finger, short of its ends.
+    fn cylinder_samples() -> Vec<(f32, f32, f32)> {
+        let mut out = Vec::new();
+        for i in 0..24 {
+            let z = 0.003 + 0.0075 * i as f32;
+            for r in [0.003, 0.006, 0.011] {
+                for k in 0..7 {
+                    out.push((z, r, -3.0 + 0.9 * k as f32));
+                }
+            }
+        }
+        out
+    }
+
+    /// A rigid motion: a turn about a skew axis, then a translation.
+    fn motion(p: Vec3) -> Vec3 {
+        let q = Quat::from_axis_angle(Vec3::new(0.3, -0.5, 0.8).normalize(), 1.1);
+        q * p + Vec3::new(0.04, -0.02, 0.07)
+    }
+
+    fn max_error(a: &[Vec3], b: &[Vec3]) -> f32 {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (*p - *q).length())
+            .fold(0.0, f32::max)
+    }
+
+    fn rebuilt(bindings: &Bindings, posed: &Posed, n: usize) -> Vec<Vec3> {
+        let mut out = vec![Vec3::ZERO; n];
+        reconstruct(bindings, posed, &mut out);
+        out
+    }
+
+    /// Vertex `v`'s weights, thumb … little.
+    fn dense(bindings: &Bindings, v: usize) -> [f32; 5] {
+        let mut w = [0.0; 5];
+        for b in bindings.of(v) {
+            w[b.sweep as usize] = b.weight;
+        }
+        w
+    }
+
+    fn largest_difference(a: [f32; 5], b: [f32; 5]) -> f32 {
+        (0..5).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max)
+    }
+
+    fn default_hand() -> Hand {
+        Hand::default_hand(Side::Right, 2000).unwrap()
+    }
+
+    /// `(name, skin points, rig)`: the synthetic hand, the straight-finger
+    /// hand with the cylinder's points as its skin, and the default hand.
+    fn hands() -> Vec<(&'static str, Vec<Vec3>, Rig)> {
+        let j = synthetic::joints();
+        let cylinder = cylinder_samples()
+            .into_iter()
+            .map(|(z, r, th)| on_cylinder(z, r, th))
+            .collect();
+        let h = default_hand();
+        vec![
+            (
+                "synthetic",
+                synthetic::mesh(&j).positions,
+                Rig::new(&j, Some(Side::Right)).unwrap(),
+            ),
+            (
+                "straight",
+                cylinder,
+                Rig::new(&straight_joints(), Some(Side::Right)).unwrap(),
+            ),
+            ("default", h.rest_mesh().positions.clone(), h.rig().clone()),
+        ]
+    }
+
+    #[test]
+    fn a_straight_sweep_binds_a_point_at_its_height_radius_and_angle() {
+        let rig = Rig::new(&straight_joints(), Some(Side::Right)).unwrap();
+        let posed = Posed::rest(&rig);
+        let sweep = &posed.sweeps[Digit::Middle.index()];
+        let l = straight_length();
+        // The sweep is the line: T(t) = t L ŷ, R(t) = (ẑ, x̂, ŷ). Measured
+        // 4.5e-8 m off the line and exactly on the axes.
+        let axes = Mat3::from_cols(Vec3::Z, Vec3::X, Vec3::Y);
+        for i in 0..SAMPLES {
+            let t = SweepPoint::t_of_sample(i);
+            let (m, o) = sweep.table.frame(SweepPoint::at(t));
+            assert!((o - Vec3::Y * (t * l)).length() < 1e-6, "T({t}) = {o}");
+            assert!(m.abs_diff_eq(axes, 1e-6), "R({t}) = {m}");
+        }
+        // Measured: t within 1.8e-7 of z / L, d within 1e-9 m of r, θ exact,
+        // h within 1.5e-8 m of 0.
+        for (z, r, theta) in cylinder_samples() {
+            let c = bind_one(&sweep.table, on_cylinder(z, r, theta));
+            let b = Binding {
+                sweep: Digit::Middle as u8,
+                at: c.at,
+                local: c.local,
+                weight: 1.0,
+            };
+            let (th, d) = b.polar();
+            let dth = (th - theta).sin().atan2((th - theta).cos());
+            let what = format!("z {z} r {r} θ {theta}: t {} d {d} θ {th}", b.t());
+            assert!((b.t() - z / l).abs() < 1e-6, "{what}");
+            assert!((d - r).abs() < 1e-6, "{what}");
+            assert!(dth.abs() < 1e-5, "{what}");
+            assert!(b.local.z.abs() < 1e-6, "{what}: h {}", b.local.z);
+        }
+        // Close to the finger past its first phalanx's OWN_FROM, the skin
+        // follows the middle sweep alone (the paper's weight-1 cylinder).
+        let t_own = sweep.joint_param(1) + OWN_FROM * (sweep.joint_param(2) - sweep.joint_param(1));
+        let near: Vec<Vec3> = cylinder_samples()
+            .into_iter()
+            .filter(|&(z, r, _)| z / l > t_own + 0.01 && r < 0.007)
+            .map(|(z, r, th)| on_cylinder(z, r, th))
+            .collect();
+        assert!(near.len() > 100, "{} points", near.len());
+        let bindings = bind(&near, &posed.sweeps);
+        for (v, p) in near.iter().enumerate() {
+            let b = bindings.of(v);
+            assert!(
+                b.len() == 1 && b[0].sweep == Digit::Middle as u8 && b[0].weight == 1.0,
+                "{p}: {b:?}"
+            );
+        }
+    }
+
+    /// Measured: 1.5e-8 m on every hand.
+    #[test]
+    fn reconstruct_gives_every_point_back_at_rest() {
+        for (name, points, rig) in hands() {
+            let posed = Posed::rest(&rig);
+            let b = bind(&points, &posed.sweeps);
+            let e = max_error(&rebuilt(&b, &posed, points.len()), &points);
+            assert!(e < 1e-6, "{name}: rest rebuilt to {e} m");
+        }
+    }
+
+    /// The skeleton moved rigidly as a whole (a rig built from the moved
+    /// joints) moves every sweep rigidly; points bound at rest follow.
+    /// Measured: 1e-7 m on every hand.
+    #[test]
+    fn rebuilt_points_move_rigidly_with_the_sweeps() {
+        for (name, points, rig) in hands() {
+            let b = bind(&points, &Posed::rest(&rig).sweeps);
+            let moved = RestJoints {
+                positions: rig.rest_joints.positions.map(motion),
+            };
+            let moved = Posed::rest(&Rig::new(&moved, Some(rig.side)).unwrap());
+            let want: Vec<Vec3> = points.iter().map(|p| motion(*p)).collect();
+            let e = max_error(&rebuilt(&b, &moved, points.len()), &want);
+            assert!(e < 1e-6, "{name}: moved rigidly, rebuilt to {e} m");
+        }
+    }
+
+    /// Non-negative weights summing to 1 (measured: within 1.2e-7), the
+    /// closest sweep's the largest (its weight is 1 before normalisation).
+    #[test]
+    fn weights_are_a_partition_of_unity_led_by_the_closest_sweep() {
+        for (name, points, rig) in hands() {
+            let posed = Posed::rest(&rig);
+            let b = bind(&points, &posed.sweeps);
+            for (v, p) in points.iter().enumerate() {
+                let w = dense(&b, v);
+                assert!(w.iter().all(|x| *x >= 0.0), "{name} {v}: {w:?}");
+                let sum: f32 = w.iter().sum();
+                assert!((sum - 1.0).abs() < 1e-6, "{name} {v}: Σ {w:?} = {sum}");
+                let dist = posed.sweeps.each_ref().map(|s| bind_one(&s.table, *p).dist);
+                let closest = (0..5).min_by(|&a, &c| dist[a].total_cmp(&dist[c])).unwrap();
+                let most = w.iter().copied().fold(0.0, f32::max);
+                assert!(
+                    w[closest] >= most - 1e-6,
+                    "{name} {v}: the closest sweep {closest} ({dist:?}) weighs {w:?}"
+                );
+                assert_eq!(b.primary[v], Digit::ALL[closest], "{name} {v}: {w:?}");
+            }
+        }
+    }
+
+    /// Across the default hand's mesh edges under 2 mm (34 of them; the
+    /// median edge is 5.4 mm) the weights differ by at most 0.4995: an edge
+    /// of 1.9 mm over the ring–little web, where the little finger's margin
+    /// narrows toward `OWN_FROM`, goes from (little 1) to (ring 0.5, little
+    /// 0.5). The bound is that measured value with a small margin.
+    #[test]
+    fn weights_differ_little_across_short_edges() {
+        let h = default_hand();
+        let mesh = h.rest_mesh();
+        let b = bind(&mesh.positions, &Posed::rest(h.rig()).sweeps);
+        let p = &mesh.positions;
+        let (mut worst, mut count) = (0.0f32, 0);
+        for tri in mesh.indices.chunks_exact(3) {
+            for k in 0..3 {
+                let (a, c) = (tri[k] as usize, tri[(k + 1) % 3] as usize);
+                if (p[a] - p[c]).length() < 0.002 {
+                    count += 1;
+                    worst = worst.max(largest_difference(dense(&b, a), dense(&b, c)));
+                }
+            }
+        }
+        assert!(count > 20, "{count} short edges");
+        assert!(
+            worst < 0.52,
+            "weights differ by {worst} across a short edge"
+        );
+    }
+
+    /// A point moved along straight paths across the web between two
+    /// fingers (200 samples, 0.11–0.12 mm apart, from one finger's axis to
+    /// the next's, at a tenth to three tenths of the first phalanx, through
+    /// the middle of the web and 5 mm to the palm and back sides): the
+    /// weights change by at most 0.104 between neighbours (measured; the
+    /// bound adds a small margin), and ten times finer sampling makes
+    /// the steps about ten times smaller (measured 0.100–0.103 of them),
+    /// as a continuous function does.
+    #[test]
+    fn weights_change_continuously_across_the_web() {
+        use JointId::*;
+        let h = default_hand();
+        let rig = h.rig();
+        let posed = Posed::rest(rig);
+        let j = |id: JointId| rig.rest_joints.get(id);
+        let z = rig.hand.z_axis();
+        let jump = |from: Vec3, to: Vec3, n: usize| {
+            let path: Vec<Vec3> = (0..n)
+                .map(|i| from.lerp(to, i as f32 / (n - 1) as f32))
+                .collect();
+            let b = bind(&path, &posed.sweeps);
+            (1..n)
+                .map(|i| largest_difference(dense(&b, i - 1), dense(&b, i)))
+                .fold(0.0, f32::max)
+        };
+        for (a, b) in [
+            ((IndexMcp, IndexPip), (MiddleMcp, MiddlePip)),
+            ((MiddleMcp, MiddlePip), (RingMcp, RingPip)),
+            ((RingMcp, RingPip), (LittleMcp, LittlePip)),
+        ] {
+            for f in [0.1, 0.2, 0.3] {
+                for side in [-0.005, 0.0, 0.005] {
+                    let from = j(a.0).lerp(j(a.1), f) + z * side;
+                    let to = j(b.0).lerp(j(b.1), f) + z * side;
+                    let (coarse, fine) = (jump(from, to, 200), jump(from, to, 2000));
+                    let what = format!("{a:?} to {b:?} at {f}, {side} m: {coarse}, finer {fine}");
+                    assert!(coarse < 0.12, "{what}");
+                    assert!(fine < 0.15 * coarse, "{what}");
+                }
+            }
+        }
+    }
+}

@@ -777,3 +777,329 @@ pub fn default_creases() -> [Vec<Vec2>; CREASES] {
         v(&[(0.8, 0.95), (0.86, 0.75), (0.9, 0.55), (0.93, 0.38)]),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::model::mesh::{compute_normals, WeldMap};
+    use crate::hand::model::skeleton::Side;
+    use crate::hand::model::synthetic;
+    use crate::hand::stages::binding;
+    use crate::hand::Hand;
+    use glam::{Quat, Vec3A};
+
+    /// Height of the planar palm of [`plane_hand`].
+    const PLANE: f32 = 0.012;
+
+    /// Appends an `n × n` sheet over `[x0, x1] × [y0, y1]` at height
+    /// `z(x, y)`, with the normal `normal` at every vertex.
+    fn sheet(
+        mesh: &mut Mesh,
+        normals: &mut Vec<f32>,
+        (x0, x1, y0, y1): (f32, f32, f32, f32),
+        n: u32,
+        z: impl Fn(f32, f32) -> f32,
+        normal: Vec3,
+    ) {
+        let base = mesh.positions.len() as u32;
+        for iy in 0..n {
+            for ix in 0..n {
+                let x = x0 + (x1 - x0) * ix as f32 / (n - 1) as f32;
+                let y = y0 + (y1 - y0) * iy as f32 / (n - 1) as f32;
+                mesh.positions.push(Vec3::new(x, y, z(x, y)));
+                normals.extend_from_slice(&normal.to_array());
+            }
+        }
+        let at = |x: u32, y: u32| base + y * n + x;
+        for iy in 0..n - 1 {
+            for ix in 0..n - 1 {
+                let (p00, p10, p01, p11) = (
+                    at(ix, iy),
+                    at(ix + 1, iy),
+                    at(ix, iy + 1),
+                    at(ix + 1, iy + 1),
+                );
+                mesh.indices
+                    .extend_from_slice(&[p00, p10, p11, p00, p11, p01]);
+            }
+        }
+    }
+
+    /// The synthetic skeleton with a planar palm: the plane `z = PLANE`
+    /// (normal `+z`, the hand's palm side) under the whole grid, a bumpy
+    /// patch of skin 1–4 mm above it (bound at `d > 0`), and a back plane
+    /// behind the bones. Returns the mesh, its rig and its normals.
+    fn plane_hand() -> (Mesh, Rig, Vec<f32>) {
+        let j = synthetic::joints();
+        let rig = Rig::new(&j, Some(Side::Right)).unwrap();
+        let mut mesh = Mesh {
+            positions: Vec::new(),
+            indices: Vec::new(),
+            uvs: None,
+            skin: None,
+        };
+        let mut normals = Vec::new();
+        let (wide, patch) = ((-0.06, 0.06, -0.03, 0.13), (-0.02, 0.02, 0.02, 0.08));
+        sheet(&mut mesh, &mut normals, wide, 31, |_, _| PLANE, Vec3::Z);
+        let bump = |x: f32, y: f32| {
+            PLANE + 0.001 + 0.003 * ((60.0 * x).cos() * (40.0 * (y - 0.05)).cos()).abs()
+        };
+        sheet(&mut mesh, &mut normals, patch, 13, bump, Vec3::Z);
+        sheet(&mut mesh, &mut normals, wide, 11, |_, _| -0.011, -Vec3::Z);
+        (mesh, rig, normals)
+    }
+
+    fn palm_of(mesh: &Mesh, rig: &Rig, normals: &[f32]) -> Palm {
+        let b = binding::bind(&mesh.positions, &Posed::rest(rig).sweeps);
+        Palm::new(mesh, rig, &b, normals).unwrap()
+    }
+
+    /// `(name, rest mesh, rig, palm without lines)`: the plane hand, the
+    /// synthetic hand and the default hand.
+    fn hands() -> Vec<(&'static str, Mesh, Rig, Palm)> {
+        let (pm, pr, pn) = plane_hand();
+        let plane = palm_of(&pm, &pr, &pn);
+        let j = synthetic::joints();
+        let (sm, sr) = (
+            synthetic::mesh(&j),
+            Rig::new(&j, Some(Side::Right)).unwrap(),
+        );
+        let n = sm.positions.len();
+        let mut sn = vec![0.0; 3 * n];
+        let weld = WeldMap::new(&sm.positions);
+        compute_normals(
+            &sm.positions,
+            &sm.indices,
+            &weld,
+            &mut vec![Vec3A::ZERO; n],
+            &mut sn,
+        );
+        let synthetic = palm_of(&sm, &sr, &sn);
+        let h = Hand::default_hand(Side::Right, 2000).unwrap();
+        let mut default = h.pipeline().palm.clone();
+        default.clear_lines();
+        let out = vec![
+            ("plane", pm, pr, plane),
+            ("synthetic", sm, sr, synthetic),
+            ("default", h.rest_mesh().clone(), h.rig().clone(), default),
+        ];
+        for (name, _, _, palm) in &out {
+            assert!(
+                palm.vertex_count() > 50,
+                "{name}: {} palm vertices",
+                palm.vertex_count()
+            );
+        }
+        out
+    }
+
+    /// Every palm vertex of the plane hand projects to its foot on the
+    /// plane, with the plane's normal and its height above the plane as
+    /// `d`. Measured: the foot within 1.5e-8 m, the normal within 7.8e-7,
+    /// `d` within 2.7e-9 m (up to 4 mm).
+    #[test]
+    fn on_a_plane_eq2_is_the_plane_plus_d_along_its_normal() {
+        let (mesh, rig, normals) = plane_hand();
+        let palm = palm_of(&mesh, &rig, &normals);
+        assert!(
+            palm.vertex_count() > 300,
+            "{} palm vertices",
+            palm.vertex_count()
+        );
+        let mut above = 0;
+        for pv in &palm.vertices {
+            let v = mesh.positions[pv.vertex as usize];
+            let (s, n) = palm.rest_point_normal(&pv.basis);
+            let what = format!("{v}: uv {} d {}, S {s} N {n}", pv.uv, pv.d);
+            assert!(
+                pv.uv.cmpge(Vec2::ZERO).all() && pv.uv.cmple(Vec2::ONE).all(),
+                "{what}"
+            );
+            assert!((s - Vec3::new(v.x, v.y, PLANE)).length() < 1e-6, "{what}");
+            assert!((n - Vec3::Z).length() < 1e-5, "{what}");
+            assert!((pv.d - (v.z - PLANE)).abs() < 1e-6, "{what}");
+            assert!((s + n * pv.d - v).length() < 1e-6, "{what}");
+            above += usize::from(pv.d > 5e-4);
+        }
+        assert!(above > 50, "{above} vertices above the plane");
+    }
+
+    /// At rest Eq. (2) on the rest surface gives every palm vertex back,
+    /// `(u, v)` lies in `[0, 1]²`, the precomputed basis is the surface at
+    /// `(u, v)`, and `d` is the signed distance along the outward normal.
+    /// Measured: 1.5e-8 m on the plane and the default hand, 2.5e-7 m on
+    /// the synthetic hand; the basis exactly; `d` within 8.4e-9 m.
+    #[test]
+    fn at_rest_eq2_rebuilds_every_palm_vertex() {
+        for (name, mesh, rig, mut palm) in hands() {
+            for pv in &palm.vertices {
+                let v = mesh.positions[pv.vertex as usize];
+                let (s, n) = palm.rest_point_normal(&pv.basis);
+                let what = format!("{name} {}: uv {} d {}", pv.vertex, pv.uv, pv.d);
+                assert!(
+                    pv.uv.cmpge(Vec2::ZERO).all() && pv.uv.cmple(Vec2::ONE).all(),
+                    "{what}"
+                );
+                assert!(
+                    (s + n * pv.d - v).length() < 1e-6,
+                    "{what}: {}",
+                    s + n * pv.d - v
+                );
+                let e = (s - palm.rest_surface.eval(pv.uv.x, pv.uv.y)).length();
+                assert!(e < 1e-6, "{what}: basis off by {e}");
+                assert!((pv.d - (v - s).dot(n)).abs() < 1e-6, "{what}");
+                assert!(
+                    n.dot(rig.hand.z_axis()) > 0.0,
+                    "{what}: N {n} faces the back"
+                );
+            }
+            // The whole update at rest leaves the sweeps' palm as it is.
+            let mut p = mesh.positions.clone();
+            palm.update(&Posed::rest(&rig), &mut p);
+            assert_eq!(p, mesh.positions, "{name}");
+        }
+    }
+
+    /// Sets the joints of PalmLineDepth of `digits` (the thumb's CMC
+    /// palmar abduction, a finger's MCP flexion) to their maximum.
+    fn bend_fully(posed: &mut Posed, digits: &[Digit]) {
+        for &d in digits {
+            let (joint, axis) = if d == Digit::Thumb {
+                (Joint::Cmc, Axis::Abd)
+            } else {
+                (Joint::Mcp, Axis::Flex)
+            };
+            let i = dof::find(d, joint, axis).unwrap();
+            posed.angles[i] = dof::DOFS[i].max_deg.to_radians();
+        }
+    }
+
+    /// Sets every interpolation point on a path (without a bone) to where
+    /// `motion` takes it, raised by the thumb's CMC, and returns the pose
+    /// of that joint's full activation: the surface it interpolates is
+    /// then the rest surface moved by `motion`.
+    fn move_whole_grid(palm: &mut Palm, rig: &Rig, motion: impl Fn(Vec3) -> Vec3) -> Posed {
+        let grid = palm.grid.clone();
+        palm.moving = grid
+            .iter()
+            .enumerate()
+            .map(|(node, &g)| MovingPoint {
+                node,
+                digit: Digit::Thumb,
+                local: palm.hand.to_local(g),
+                rise: palm.hand.dir_to_local(motion(g) - g),
+                bone: None,
+                own: 1.0,
+            })
+            .collect();
+        let mut posed = Posed::rest(rig);
+        bend_fully(&mut posed, &[Digit::Thumb]);
+        assert_eq!(palm.joint_activation(&posed.angles)[0], 1.0);
+        posed
+    }
+
+    /// With its interpolation points moved rigidly, the surface moves
+    /// rigidly, and Eq. (2) moves each palm vertex with it, by its blend:
+    /// `V + blend (M V − V)`. Measured: 3.1e-8 m at most.
+    #[test]
+    fn palm_vertices_move_rigidly_with_their_surface() {
+        let q = Quat::from_axis_angle(Vec3::new(0.6, 0.2, -0.7).normalize(), 0.5);
+        let motion = |p: Vec3| q * p + Vec3::new(0.01, -0.02, 0.015);
+        for (name, mesh, rig, mut palm) in hands() {
+            let posed = move_whole_grid(&mut palm, &rig, motion);
+            let mut p = mesh.positions.clone();
+            palm.update(&posed, &mut p);
+            let mut whole = 0;
+            for pv in &palm.vertices {
+                let v = mesh.positions[pv.vertex as usize];
+                let want = v + (motion(v) - v) * pv.blend;
+                let e = (p[pv.vertex as usize] - want).length();
+                assert!(
+                    e < 1e-6,
+                    "{name} {}: blend {}, off by {e}",
+                    pv.vertex,
+                    pv.blend
+                );
+                whole += usize::from(pv.blend == 1.0);
+            }
+            assert!(
+                whole > 20,
+                "{name}: {whole} vertices take all of the surface"
+            );
+        }
+    }
+
+    /// A line through a palm vertex, at full activation (every joint of
+    /// PalmLineDepth at its maximum, so `Σ activation × weight = 1`): that
+    /// vertex sinks by the line's depth along `−N`, vertices farther than
+    /// the width from the stroke stay where they are, and those in between
+    /// follow the profile `(1 − (s / width)²)²`. Measured: the sink within
+    /// 6.4e-9 m of the depth, exactly nothing beyond, the profile within
+    /// 3.4e-6 m (the stroke is a polyline through the resampled points),
+    /// 2.4e-9 m off `−N`.
+    #[test]
+    fn a_palm_line_sinks_by_its_depth_on_the_stroke_and_not_beyond_its_width() {
+        let (name, mesh, rig, palm) = hands().pop().unwrap();
+        assert_eq!(name, "default");
+        let (width, depth) = (0.004, 0.002);
+        let mid = |pv: &PalmVertex| (pv.uv - Vec2::splat(0.5)).length();
+        let centre = *palm
+            .vertices
+            .iter()
+            .min_by(|a, b| mid(a).total_cmp(&mid(b)))
+            .unwrap();
+        let (u0, v0) = (centre.uv.x, centre.uv.y);
+        let mut lined = palm.clone();
+        lined
+            .add_line(
+                &[Vec2::new(u0, v0 - 0.3), Vec2::new(u0, v0 + 0.3)],
+                width,
+                depth,
+            )
+            .unwrap();
+        let mut posed = Posed::rest(&rig);
+        bend_fully(&mut posed, &Digit::ALL);
+        assert_eq!(palm.joint_activation(&posed.angles), [1.0; 5]);
+        let (mut plain, mut a, mut b) =
+            (palm.clone(), mesh.positions.clone(), mesh.positions.clone());
+        plain.update(&posed, &mut a);
+        lined.update(&posed, &mut b);
+        // The stroke on the rest surface, finely.
+        let rest = &palm.rest_surface;
+        let stroke: Vec<Vec3> = (0..=2000)
+            .map(|i| rest.eval(u0, (v0 - 0.3 + 0.6 * i as f32 / 2000.0).clamp(0.0, 1.0)))
+            .collect();
+        let (mut beyond, mut within) = (0, 0);
+        for pv in &lined.vertices {
+            let i = pv.vertex as usize;
+            let sink = b[i] - a[i];
+            let (_, n) = lined.point_normal(&pv.basis);
+            let p = rest.eval(pv.uv.x, pv.uv.y);
+            let dist = stroke
+                .iter()
+                .map(|c| (*c - p).length())
+                .fold(f32::INFINITY, f32::min);
+            let what = format!("{i} at {dist} m from the stroke: sinks {sink}");
+            assert!(
+                (sink - n * sink.dot(n)).length() < 1e-7,
+                "{what}: not along N {n}"
+            );
+            if pv.vertex == centre.vertex {
+                assert!((-sink.dot(n) - depth).abs() < 1e-6, "{what}");
+            }
+            if dist > 1.01 * width {
+                assert_eq!(sink, Vec3::ZERO, "{what}");
+                beyond += 1;
+            } else {
+                let s = dist / width;
+                let want = depth * (1.0 - s * s) * (1.0 - s * s);
+                assert!((-sink.dot(n) - want).abs() < 2e-5, "{what}: want {want}");
+                within += 1;
+            }
+        }
+        assert!(
+            beyond > 100 && within > 5,
+            "{beyond} beyond, {within} within"
+        );
+    }
+}
