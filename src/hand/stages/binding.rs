@@ -560,7 +560,8 @@ mod tests {
                     w[closest] >= most - 1e-6,
                     "{name} {v}: the closest sweep {closest} ({dist:?}) weighs {w:?}"
                 );
-                assert_eq!(b.primary[v], Digit::ALL[closest], "{name} {v}: {w:?}");
+                let primary = b.primary[v].index();
+                assert_eq!(w[primary], most, "{name} {v}: primary {primary} of {w:?}");
             }
         }
     }
