@@ -11,6 +11,26 @@ use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::{Hand, Side};
 use sweephand::quality::{edge_stretch, twist_tests, PalmFlesh, Regions, TwistGauge};
 
+/// Each region's volume ratio at `fist` (deformed over rest volume), per
+/// hand and method, in the order of [`Regions::new`]: thumb P1, P2; index,
+/// middle, ring, little P1, P2, P3; palm; the whole hand. These are measured
+/// values kept as a regression ratchet, not targets: a region may keep its
+/// volume better, but may not move farther from 1 than its measured ratio
+/// by more than [`RATCHET_VOLUME_MARGIN`].
+#[rustfmt::skip]
+const RATCHET_FIST_VOLUME: [(&str, Method, [f64; 16]); 6] = [
+    ("default", Method::Sweep, [0.9384, 0.9062, 0.9465, 0.8459, 0.8566, 0.9198, 0.9084, 0.9399, 0.9631, 0.9168, 0.9291, 0.9548, 0.9021, 0.8860, 0.9293, 0.9246]),
+    ("default", Method::Lbs,   [1.0147, 1.0060, 0.9900, 0.9895, 1.0008, 0.9943, 0.9865, 1.0123, 1.0191, 0.9779, 0.9942, 0.9919, 0.9790, 0.9728, 0.9694, 0.9510]),
+    ("default", Method::Dqs,   [0.9947, 1.0061, 0.9958, 0.9903, 1.0100, 0.9972, 0.9801, 1.0139, 1.0061, 0.9921, 0.9920, 0.9958, 0.9796, 0.9738, 0.9793, 0.9738]),
+    ("webxr",   Method::Sweep, [0.9730, 0.9981, 0.8173, 0.8790, 0.7255, 0.7844, 0.7961, 0.8364, 0.8337, 0.8136, 0.8875, 0.9047, 0.8102, 0.8865, 0.9307, 0.9089]),
+    ("webxr",   Method::Lbs,   [0.9919, 0.9998, 0.8584, 1.0221, 0.9547, 0.9465, 0.8815, 0.9437, 0.9953, 0.9775, 0.9344, 0.9062, 0.9170, 0.9646, 0.9602, 0.9234]),
+    ("webxr",   Method::Dqs,   [1.0064, 0.9995, 0.9307, 1.0355, 0.9730, 1.0019, 0.8943, 0.9670, 1.0249, 0.9916, 0.9403, 0.9849, 0.9269, 0.9956, 0.9661, 0.9576]),
+];
+
+/// How much farther from 1 than measured a ratio of
+/// [`RATCHET_FIST_VOLUME`] may go.
+const RATCHET_VOLUME_MARGIN: f64 = 0.02;
+
 fn both() -> Vec<(&'static str, Hand)> {
     vec![
         ("default", Hand::default_hand(Side::Right, 3000).unwrap()),
@@ -84,10 +104,17 @@ fn every_method_measures_the_fist() {
         for m in Method::ALL {
             hand.set_method(m);
             hand.update();
-            for (g, ratio) in r.regions.iter().zip(r.ratios(hand.deformed())) {
+            let (_, _, row) = RATCHET_FIST_VOLUME
+                .iter()
+                .find(|(h, method, _)| *h == name && *method == m)
+                .expect("a measured row for every hand and method");
+            let ratios = r.ratios(hand.deformed());
+            println!("{name} {}: fist volume ratios {ratios:.4?}", m.name());
+            assert_eq!(ratios.len(), row.len(), "{name}");
+            for ((g, ratio), measured) in r.regions.iter().zip(&ratios).zip(row) {
                 assert!(
-                    ratio > 0.2 && ratio < 2.0,
-                    "{name} {} {}: {ratio}",
+                    (ratio - 1.0).abs() <= (measured - 1.0).abs() + RATCHET_VOLUME_MARGIN,
+                    "{name} {} {}: volume ratio {ratio:.4}, measured {measured:.4}",
                     m.name(),
                     g.name
                 );
