@@ -40,26 +40,35 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
         .any(|c| (c.a == a && c.b == b) || (c.a == b && c.b == a))
 }
 
-/// Intersecting triangle pairs with folding and the response off, then on.
-/// The bounds are the counts measured when this was written (see
-/// `cargo run --release --example intersections`), with a little room:
-/// the method does not reach zero everywhere, and the note says where.
+/// The most intersecting triangle pairs left at each pose with folding and
+/// the response on. These are regression ratchets, not targets: measured
+/// counts (the comments; `cargo run --release --example intersections`)
+/// with a little room, which a change may lower but not exceed. The method
+/// does not reach zero everywhere, and the note says where.
+const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
+    (("default", "fist"), 135),   // measured 127
+    (("default", "pinch"), 145),  // measured 142
+    (("default", "ok"), 135),     // measured 130
+    (("default", "victory"), 90), // measured 84
+    (("default", "ball"), 80),    // measured 72
+    (("webxr", "fist"), 70),      // measured 65
+    (("webxr", "pinch"), 9),      // measured 9
+    (("webxr", "ok"), 4),         // measured 3
+    (("webxr", "victory"), 21),   // measured 19
+    (("webxr", "ball"), 2),       // measured 1
+];
+
+/// The largest rise, with folding, in the share of the projected band's
+/// edges whose dihedral angle exceeds 60°: a regression ratchet, not a
+/// target. Measured: 3.3% → 4.6% on the default hand, 8.1% → 8.5% on the
+/// WebXR hand.
+const RATCHET_CREASED_SHARE_RISE: f32 = 0.02;
+
+/// Intersecting triangle pairs with folding and the response off, then on,
+/// bounded by [`RATCHET_INTERSECTING_PAIRS`].
 #[test]
 fn folding_and_response_remove_most_intersections() {
-    let bound: HashMap<(&str, &str), usize> = [
-        (("default", "fist"), 135),
-        (("default", "pinch"), 145),
-        (("default", "ok"), 135),
-        (("default", "victory"), 90),
-        (("default", "ball"), 80),
-        (("webxr", "fist"), 70),
-        (("webxr", "pinch"), 9),
-        (("webxr", "ok"), 4),
-        (("webxr", "victory"), 21),
-        (("webxr", "ball"), 2),
-    ]
-    .into_iter()
-    .collect();
+    let bound: HashMap<(&str, &str), usize> = RATCHET_INTERSECTING_PAIRS.into_iter().collect();
     for (name, mut h) in hands() {
         for pose in ["fist", "pinch", "ok", "victory", "ball"] {
             let ball = if pose == "ball" {
@@ -77,7 +86,8 @@ fn folding_and_response_remove_most_intersections() {
             println!("{name} {pose}: {off} intersecting pairs off, {on} on");
             assert!(
                 on <= bound[&(name, pose)],
-                "{name} {pose}: {on} intersecting pairs (was {off} without)"
+                "{name} {pose}: {on} intersecting pairs ({off} without), ratchet {}",
+                bound[&(name, pose)]
             );
             assert!(on <= off, "{name} {pose}: {on} on, {off} off");
             if let Some(id) = ball {
@@ -170,9 +180,9 @@ fn the_projected_band_is_smooth() {
         );
         // Folding squashes the skin that the bent sweeps had already turned
         // over inside the joint, which sharpens a few of those edges: the
-        // note reports it. This bounds it where it was measured.
+        // note reports it. The ratchet bounds how many.
         assert!(
-            share(60.0) <= share_off + 0.02,
+            share(60.0) <= share_off + RATCHET_CREASED_SHARE_RISE,
             "{name}: folding creased the band ({:.1}% of its edges over 60°, {:.1}% before)",
             100.0 * share(60.0),
             100.0 * share_off
