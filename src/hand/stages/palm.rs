@@ -937,17 +937,15 @@ mod tests {
     }
 
     /// Sets the joints of PalmLineDepth of `digits` (the thumb's CMC
-    /// palmar abduction, a finger's MCP flexion) to their maximum.
-    fn bend_fully(posed: &mut Posed, digits: &[Digit]) {
+    /// palmar abduction, a finger's MCP flexion) to their maximum, and the
+    /// bends with them (the bone frames stay at rest).
+    fn bend_fully(posed: &mut Posed, rig: &Rig, digits: &[Digit]) {
         for &d in digits {
-            let (joint, axis) = if d == Digit::Thumb {
-                (Joint::Cmc, Axis::Abd)
-            } else {
-                (Joint::Mcp, Axis::Flex)
-            };
-            let i = dof::find(d, joint, axis).unwrap();
+            let k = if d == Digit::Thumb { 0 } else { 1 };
+            let i = dof::closing_dof(d, k).unwrap();
             posed.angles[i] = dof::DOFS[i].max_deg.to_radians();
         }
+        posed.bends = Bends::new(&posed.angles, &rig.rest_pose);
     }
 
     /// Sets every interpolation point on a path (without a bone) to where
@@ -969,8 +967,8 @@ mod tests {
             })
             .collect();
         let mut posed = Posed::rest(rig);
-        bend_fully(&mut posed, &[Digit::Thumb]);
-        assert_eq!(palm.joint_activation(&posed.angles)[0], 1.0);
+        bend_fully(&mut posed, rig, &[Digit::Thumb]);
+        assert_eq!(palm.joint_activation(&posed.bends)[0], 1.0);
         posed
     }
 
@@ -1034,8 +1032,8 @@ mod tests {
             )
             .unwrap();
         let mut posed = Posed::rest(&rig);
-        bend_fully(&mut posed, &Digit::ALL);
-        assert_eq!(palm.joint_activation(&posed.angles), [1.0; 5]);
+        bend_fully(&mut posed, &rig, &Digit::ALL);
+        assert_eq!(palm.joint_activation(&posed.bends), [1.0; 5]);
         let (mut plain, mut a, mut b) =
             (palm.clone(), mesh.positions.clone(), mesh.positions.clone());
         plain.update(&posed, &mut a);
