@@ -12,10 +12,16 @@
 //! api (wasm-bindgen)  ──►  hand (the paper)  ──►  geom (general geometry)
 //! ```
 //!
-//! - [`geom`]: B-spline curves, quaternion curves, rigid frames. Knows nothing
-//!   about hands.
-//! - [`hand`]: skeleton and pose, sweeps, binding, blending, mesh import and
-//!   the default hand. Plain Rust, tested and benchmarked natively.
+//! - [`geom`]: B-spline curves and surfaces, quaternion curves, rigid
+//!   frames, signed distances, isosurfaces, triangle intersection, welding.
+//!   Knows nothing about hands.
+//! - [`hand`]: the paper, as a pipeline: the model (skeleton, DOFs, mesh,
+//!   the default hand) → the stages (sweeps, binding, palm surface, folding,
+//!   collisions) run on the posed skeleton → io (glTF, state strings,
+//!   trackers). Plain Rust, tested and benchmarked natively.
+//! - [`quality`]: the metrics that compare the sweeps with skinning.
+//! - [`viewer`]: the interactive WebGL2 viewer (its math natively, the
+//!   renderer on wasm32).
 //! - `api`: the thin wasm-bindgen layer used from JavaScript (wasm32 only).
 //!
 //! Units are metres and radians; coordinates are right-handed with +Y up.
