@@ -139,13 +139,39 @@ async function drag(points, { stepsPerLeg = 4, wait = 30, hold = false } = {}) {
   await page.mouse.up();
 }
 
-async function clickPreset(name) {
-  const t0 = Date.now();
+/**
+ * The distance (largest angle difference, rad) from the hand's angles to
+ * `target` on every animation frame until the viewer stops animating: an
+ * animation that heads for the last preset clicked shrinks it frame by
+ * frame, one still finishing an earlier preset does not.
+ */
+const approach = (target) => page.evaluate(async (target) => {
+  const { hand, viewer } = window.__sweephand;
+  const names = hand.dofNames();
+  const out = [];
+  for (let frames = 0; viewer.animating && frames < 600; frames++) {
+    await new Promise((resolve) => requestAnimationFrame(resolve));
+    out.push(Math.max(...names.map((n, i) => Math.abs(hand.angle(n) - target[i]))));
+  }
+  return out;
+}, target);
+
+/** Asserts each of `distances` is no larger than the one before. */
+function assertApproaches(distances, what) {
+  for (let i = 1; i < distances.length; i++) {
+    assert.ok(distances[i] <= distances[i - 1] + 1e-6, `${what}: frame ${i} moved away (${distances[i - 1]} → ${distances[i]} rad)`);
+  }
+}
+
+/**
+ * Clicks a preset and waits for its animation to end; given the preset's
+ * angles, also checks the animation heads straight for them.
+ */
+async function clickPreset(name, target) {
   await page.getByTestId(`preset-${name}`).click();
+  if (target) assertApproaches(await approach(target), `the ${name} animation`);
   await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
-  const ms = Date.now() - t0;
   await settle();
-  return ms;
 }
 
 /** The angles of `preset` on a fresh built-in hand like the page's (7,500 vertices). */
@@ -316,16 +342,14 @@ test('presets animate to the hand\'s own preset pose; screenshots', { timeout: 6
   const fist = await referencePreset('fist');
   const victory = await referencePreset('victory');
 
-  let ms = await clickPreset('flat');
-  assert.ok(ms < 2000, `the flat animation took ${ms} ms`);
+  await clickPreset('flat', flat);
   assertAnglesEqual(await angles(), flat, 'flat');
   assert.equal(await page.getByTestId('preset-flat').getAttribute('aria-pressed'), 'true');
   const sFlat = await grab('flat');
   assertLooksLikeAHand(sFlat, 'flat');
   await shotHand('default-hand-flat.png');
 
-  ms = await clickPreset('fist');
-  assert.ok(ms < 2000, `the fist animation took ${ms} ms`);
+  await clickPreset('fist', fist);
   assertAnglesEqual(await angles(), fist, 'fist');
   assert.ok((await angle('index.mcp.flex')) > 1, 'a fist bends the index MCP by more than 1 rad');
   const sFist = await grab('fist');
@@ -335,7 +359,7 @@ test('presets animate to the hand\'s own preset pose; screenshots', { timeout: 6
   await shotHand('default-hand-fist.png');
   await shotPage('page-fist.png');
 
-  await clickPreset('victory');
+  await clickPreset('victory', victory);
   assertAnglesEqual(await angles(), victory, 'victory');
   assert.equal(await page.getByTestId('preset-victory').getAttribute('aria-pressed'), 'true');
   assert.equal(await page.getByTestId('preset-fist').getAttribute('aria-pressed'), 'false');
@@ -381,14 +405,14 @@ test('a preset animates through in-between poses', { timeout: 30_000 }, async ()
 
 test('preset clicks in a hurry end in the last one', { timeout: 30_000 }, async () => {
   const ok = await referencePreset('ok');
-  await clickPreset('rest');
-  const t0 = Date.now();
+  await clickPreset('rest', await referencePreset('rest'));
   await page.getByTestId('preset-fist').click();
   await page.getByTestId('preset-victory').click();
   await page.getByTestId('preset-ok').click();
+  // Each click restarts the animation from where the hand is: from the
+  // last click on, it heads for ok, never for fist or victory first.
+  assertApproaches(await approach(ok), 'after fist, victory, ok');
   await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 5_000 });
-  const ms = Date.now() - t0;
-  assert.ok(ms < 2000, `still animating after ${ms} ms`);
   await settle();
   assertAnglesEqual(await angles(), ok, 'after fist, victory, ok');
   assert.equal(await page.evaluate(() => window.__sweephand.preset), 'ok');
