@@ -161,7 +161,7 @@ impl Pipeline {
             &mut rest_normals,
         );
         let palm = Palm::new(mesh, rig, &bindings, &rest_normals)?;
-        let folding = Folding::new(&rest.sweeps, &bindings);
+        let folding = Folding::new(rig, &rest.sweeps, &bindings);
         let collisions = Collisions::new(
             &mesh.positions,
             &rest.sweeps,

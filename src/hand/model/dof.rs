@@ -166,33 +166,50 @@ pub fn closing_dof(digit: Digit, k: usize) -> Option<usize> {
     find(digit, joint, axis)
 }
 
-/// How bent every joint is: the angle of its closing DOF
-/// ([`closing_dof`]) past the rest pose, radians, one value a bone (for the
-/// joint where the bone starts, in the order of
-/// [`crate::hand::model::skeleton::BONE_START`]). The palm surface, the
-/// folds and the collision culling all read this one measure.
+/// How bent every joint is: the angle of its closing DOF ([`closing_dof`])
+/// from the joint's anatomical zero, radians, and the same at the rest
+/// pose, one value a bone (for the joint where the bone starts, in the
+/// order of [`crate::hand::model::skeleton::BONE_START`]). The palm
+/// surface (the paper's `Ang(joint) / joint_max`) and the collision culling
+/// read it; folding measures the angle between the bones instead
+/// ([`crate::hand::stages::fold`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bends([f32; BONE_COUNT]);
+pub struct Bends {
+    now: [f32; BONE_COUNT],
+    rest: [f32; BONE_COUNT],
+}
 
 impl Bends {
-    /// The bends of `pose` from `rest`.
+    /// The bends of `pose`, with `rest` as the rest pose.
     #[must_use]
     pub fn new(pose: &Pose, rest: &Pose) -> Bends {
-        let mut out = [0.0; BONE_COUNT];
+        let mut out = Bends {
+            now: [0.0; BONE_COUNT],
+            rest: [0.0; BONE_COUNT],
+        };
         for d in Digit::ALL {
             for k in 0..d.joints().len() - 1 {
                 if let Some(i) = closing_dof(d, k) {
-                    out[BONE_START[d.index()] + k] = pose[i] - rest[i];
+                    let b = BONE_START[d.index()] + k;
+                    out.now[b] = pose[i];
+                    out.rest[b] = rest[i];
                 }
             }
         }
-        Bends(out)
+        out
     }
 
     /// The bend of joint `k` of `digit` (an index into [`Digit::joints`]).
     #[must_use]
     pub fn at(&self, digit: Digit, k: usize) -> f32 {
-        self.0[BONE_START[digit.index()] + k]
+        self.now[BONE_START[digit.index()] + k]
+    }
+
+    /// How much more joint `k` of `digit` is bent than at rest.
+    #[must_use]
+    pub fn past_rest(&self, digit: Digit, k: usize) -> f32 {
+        let b = BONE_START[digit.index()] + k;
+        self.now[b] - self.rest[b]
     }
 }
 

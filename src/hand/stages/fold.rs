@@ -23,7 +23,8 @@
 
 use glam::Vec3;
 
-use crate::hand::model::skeleton::Digit;
+use crate::geom::Frame;
+use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, BONE_START};
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::smoothstep;
@@ -81,6 +82,7 @@ pub struct FoldJoint {
     /// `t_J`.
     pub t: f32,
     at: SweepPoint,
+    rest_bend: f32,
     /// Its vertices are `items[start..end]`.
     start: u32,
     end: u32,
@@ -98,10 +100,27 @@ struct FoldVertex {
 /// The fold planes of a hand and the vertices near each.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Folding {
+    /// The hand's axis, which the CMC joints bend from.
+    hand_axis: Vec3,
     joints: Vec<FoldJoint>,
     items: Vec<FoldVertex>,
     /// Vertices moved by the last update.
     moved: u32,
+}
+
+/// The bend of a digit's joint `k`: the angle between the bones on either
+/// side (the hand's axis before the CMC). Folding needs the whole turn of
+/// the joint, abduction and the thumb's CMC flexion included, not only its
+/// closing DOF ([`crate::hand::model::dof::Bends`]): by the closing DOF,
+/// the WebXR hand's `point` keeps 83 intersecting pairs instead of 75.
+fn bend(hand_axis: Vec3, frames: &[Frame; BONE_COUNT], digit: Digit, k: usize) -> f32 {
+    let b = BONE_START[digit.index()] + k;
+    let before = if k == 0 {
+        hand_axis
+    } else {
+        frames[b - 1].y_axis()
+    };
+    before.angle_between(frames[b].y_axis())
 }
 
 /// The joints that fold, per digit, as indices into [`Digit::joints`].
@@ -117,8 +136,11 @@ fn fold_joints(digit: Digit) -> &'static [usize] {
 impl Folding {
     /// Finds the fold planes and the vertices near each, at rest.
     #[must_use]
-    pub fn new(sweeps: &[Sweep; 5], bindings: &Bindings) -> Folding {
-        let mut out = Folding::default();
+    pub fn new(rig: &Rig, sweeps: &[Sweep; 5], bindings: &Bindings) -> Folding {
+        let mut out = Folding {
+            hand_axis: rig.hand.y_axis(),
+            ..Folding::default()
+        };
         let n = bindings.primary.len();
         for s in sweeps {
             let joints = fold_joints(s.digit);
@@ -155,6 +177,7 @@ impl Folding {
                     joint: k,
                     t,
                     at: SweepPoint::at(t),
+                    rest_bend: bend(out.hand_axis, &rig.rest_frames, s.digit, k),
                     start,
                     end: out.items.len() as u32,
                 });
@@ -189,7 +212,8 @@ impl Folding {
     pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
         let mut moved = 0;
         for j in &self.joints {
-            let strength = smoothstep(posed.bends.at(j.digit, j.joint).abs() / FULL_BEND);
+            let bent = bend(self.hand_axis, &posed.frames, j.digit, j.joint);
+            let strength = smoothstep((bent - j.rest_bend).abs() / FULL_BEND);
             if strength <= 0.0 {
                 continue;
             }

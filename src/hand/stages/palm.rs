@@ -504,7 +504,7 @@ impl Palm {
         let mut out = [0.0; 5];
         for (o, (d, &(k, most))) in out.iter_mut().zip(Digit::ALL.iter().zip(&self.activation)) {
             if most > 0.0 {
-                *o = (bends.at(*d, k) / most).clamp(0.0, 1.0);
+                *o = (bends.past_rest(*d, k) / most).clamp(0.0, 1.0);
             }
         }
         out

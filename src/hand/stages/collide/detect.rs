@@ -17,7 +17,7 @@ use crate::hand::stages::sweep::SweepTable;
 
 impl Collisions {
     /// How curled a digit is: the bends of its MCP, PIP and DIP (the
-    /// thumb's MCP and IP) added up.
+    /// thumb's MCP and IP) added up, from their anatomical zeros.
     fn curl(bends: &Bends, d: Digit) -> f32 {
         (1..d.joints().len() - 1).map(|k| bends.at(d, k)).sum()
     }

@@ -58,8 +58,8 @@ pub use part::{Contact, Part, OBJECT_CODE, PALM_CODE};
 pub use respond::Response;
 pub use settings::Settings;
 
-/// A finger whose MCP, PIP and DIP bends (past rest) add up to less than
-/// this cannot reach its palm (radians).
+/// A finger whose MCP, PIP and DIP bends add up to less than this cannot
+/// reach its palm (radians).
 pub const PALM_REACH_FLEX: f32 = 30.0 * std::f32::consts::PI / 180.0;
 
 /// Two fingers that are not neighbours touch only when one is curled (its
