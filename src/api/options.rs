@@ -1,8 +1,8 @@
 //! `Hand`: the pipeline's options, by the names JavaScript knows them by.
 //!
 //! This file owns the names ([`NAMES`]) and maps each to a field of the
-//! core's typed options: the switches are fields of [`Options`], the
-//! collision spacing and step fields of [`Settings`]. [`get`] reads them
+//! core's typed options: the switches are fields of [`crate::hand::pipeline::Options`], the
+//! collision spacing and step fields of [`crate::hand::stages::collide::Settings`]. [`get`] reads them
 //! with `Hand::options` and `Hand::collision_settings`; [`set`] changes one
 //! field and hands the whole struct to `Hand::set_options` or
 //! `Hand::set_collision_settings`.
@@ -11,8 +11,6 @@ use wasm_bindgen::prelude::*;
 
 use super::args::{string_arg, type_name};
 use super::{js_err, JsHand};
-use crate::hand::pipeline::Options;
-use crate::hand::stages::collide::Settings;
 use crate::hand::{Hand, HandError};
 
 /// The options' names, as `setOption` and `getOption` take them.
@@ -80,62 +78,30 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
         return Err(HandError::NotFinite(format!("option {name} = {value}")));
     }
     let option = OptionName::parse(name)?;
-    let (switches, settings) = (hand.options(), hand.collision_settings());
+    let (mut switches, mut settings) = (hand.options(), hand.collision_settings());
     let on = value != 0.0;
     match option {
-        OptionName::PalmSurface => set_switches(
-            hand,
-            Options {
-                palm_surface: on,
-                ..switches
-            },
-        ),
-        OptionName::FoldAtJoints => set_switches(
-            hand,
-            Options {
-                fold_at_joints: on,
-                ..switches
-            },
-        ),
-        OptionName::ResolveCollisions => set_switches(
-            hand,
-            Options {
-                resolve_collisions: on,
-                ..switches
-            },
-        ),
-        OptionName::SphereSpacing => set_collision_settings(
-            hand,
-            name,
-            Settings {
-                sphere_spacing: value,
-                ..settings
-            },
-        ),
-        OptionName::PlaneStep => set_collision_settings(
-            hand,
-            name,
-            Settings {
-                plane_step: value,
-                ..settings
-            },
-        ),
+        OptionName::PalmSurface => switches.palm_surface = on,
+        OptionName::FoldAtJoints => switches.fold_at_joints = on,
+        OptionName::ResolveCollisions => switches.resolve_collisions = on,
+        OptionName::SphereSpacing => settings.sphere_spacing = value,
+        OptionName::PlaneStep => settings.plane_step = value,
     }
-}
-
-/// Makes `o` the hand's switches.
-fn set_switches(hand: &mut Hand, o: Options) -> Result<(), HandError> {
-    hand.set_options(o);
-    Ok(())
-}
-
-/// Makes `s` the hand's collision settings (rebuilding the primitives),
-/// naming the option a refused value was given for.
-fn set_collision_settings(hand: &mut Hand, name: &str, s: Settings) -> Result<(), HandError> {
-    hand.set_collision_settings(s).map_err(|e| match e {
-        HandError::InvalidArgument(why) => HandError::InvalidArgument(format!("{name}: {why}")),
-        other => other,
-    })
+    match option {
+        OptionName::SphereSpacing | OptionName::PlaneStep => {
+            // Refused, named after the option it was given for.
+            hand.set_collision_settings(settings).map_err(|e| match e {
+                HandError::InvalidArgument(why) => {
+                    HandError::InvalidArgument(format!("{name}: {why}"))
+                }
+                other => other,
+            })
+        }
+        _ => {
+            hand.set_options(switches);
+            Ok(())
+        }
+    }
 }
 
 #[wasm_bindgen(js_class = Hand)]
