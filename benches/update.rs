@@ -84,6 +84,7 @@ fn whole(c: &mut Criterion) {
             palm_surface: false,
             fold_at_joints: false,
             resolve_collisions: false,
+            keep_volume: false,
         });
         g.bench_function(format!("sweeps only, {n} vertices"), |b| {
             b.iter(|| h.update())

@@ -112,9 +112,11 @@ fn moving_one_finger_moves_no_vertex_of_another() {
     for (name, mut h) in hands() {
         let owner = finger_vertices(&h);
         // The sweeps' independence: a finger that touches another pushes it
-        // (tests/collide.rs), so the response is off here.
+        // (tests/collide.rs), and the palm's volume, given back, is shared
+        // by the fingers' bases (tests/flesh.rs), so both are off here.
         h.set_options(Options {
             resolve_collisions: false,
+            keep_volume: false,
             ..h.options()
         });
         for moved in Digit::ALL {

@@ -196,14 +196,12 @@ fn a_palm_line_is_dormant_flat_and_follows_palm_line_depth() {
                     h.palm().joint_activation(&h.posed().bends),
                 )
             };
-        // The palm stage alone: folding and the collision response come
-        // after it and would move this vertex too.
+        // The palm stage alone: folding, the collision response and the
+        // flesh's volume come after it and would move this vertex too.
         h.set_options(Options {
             fold_at_joints: false,
-            ..h.options()
-        });
-        h.set_options(Options {
             resolve_collisions: false,
+            keep_volume: false,
             ..h.options()
         });
         let (flat, _) = offset(&mut h, Some("flat"), None);

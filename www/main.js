@@ -267,7 +267,7 @@ function onHandChanged() {
 
 // ---- the hand ---------------------------------------------------------------
 
-const OPTIONS = ['foldAtJoints', 'resolveCollisions'];
+const OPTIONS = ['foldAtJoints', 'resolveCollisions', 'keepVolume'];
 
 function setOption(name, on) {
   if (!OPTIONS.includes(name)) throw new Error(`unknown option ${JSON.stringify(name)}`);

@@ -14,10 +14,11 @@ use super::{js_err, JsHand};
 use crate::hand::{Hand, HandError};
 
 /// The options' names, as `setOption` and `getOption` take them.
-pub(crate) const NAMES: [&str; 5] = [
+pub(crate) const NAMES: [&str; 6] = [
     "palmSurface",
     "foldAtJoints",
     "resolveCollisions",
+    "keepVolume",
     "sphereSpacing",
     "planeStep",
 ];
@@ -28,15 +29,17 @@ enum OptionName {
     PalmSurface,
     FoldAtJoints,
     ResolveCollisions,
+    KeepVolume,
     SphereSpacing,
     PlaneStep,
 }
 
 impl OptionName {
-    const ALL: [OptionName; 5] = [
+    const ALL: [OptionName; 6] = [
         OptionName::PalmSurface,
         OptionName::FoldAtJoints,
         OptionName::ResolveCollisions,
+        OptionName::KeepVolume,
         OptionName::SphereSpacing,
         OptionName::PlaneStep,
     ];
@@ -64,6 +67,7 @@ pub(crate) fn get(hand: &Hand, name: &str) -> Result<f32, HandError> {
         OptionName::PalmSurface => flag(switches.palm_surface),
         OptionName::FoldAtJoints => flag(switches.fold_at_joints),
         OptionName::ResolveCollisions => flag(switches.resolve_collisions),
+        OptionName::KeepVolume => flag(switches.keep_volume),
         OptionName::SphereSpacing => settings.sphere_spacing,
         OptionName::PlaneStep => settings.plane_step,
     })
@@ -84,6 +88,7 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
         OptionName::PalmSurface => switches.palm_surface = on,
         OptionName::FoldAtJoints => switches.fold_at_joints = on,
         OptionName::ResolveCollisions => switches.resolve_collisions = on,
+        OptionName::KeepVolume => switches.keep_volume = on,
         OptionName::SphereSpacing => settings.sphere_spacing = value,
         OptionName::PlaneStep => settings.plane_step = value,
     }
@@ -115,6 +120,9 @@ impl JsHand {
     /// - `resolveCollisions` (boolean, default true): skin that penetrates
     ///   another part or an object is pushed out; off, contacts are still
     ///   reported.
+    /// - `keepVolume` (boolean, default true): every phalanx and the palm
+    ///   get their rest volume back after folding and the response, as a
+    ///   bulge beside creases and contacts.
     /// - `sphereSpacing` (metres, default 0.004, 0.0005 to 0.05): distance
     ///   between collision spheres along a digit.
     /// - `planeStep` (default 0.1, 0.02 to 0.5): step of the palm's tangent

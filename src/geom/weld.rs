@@ -8,6 +8,8 @@
 //! Positions are compared by their bits: `0.0` and `-0.0` are different
 //! positions, and a NaN coordinate matches only a NaN with the same bits.
 
+use std::collections::HashMap;
+
 use glam::Vec3;
 
 /// For each vertex, the smallest index of a vertex whose position is
@@ -57,6 +59,60 @@ impl WeldMap {
     pub fn is_identity(&self) -> bool {
         self.identity
     }
+}
+
+/// The open boundary of a set of triangles, as loops of directed edges
+/// (edges compared through the weld map `canon`, from [`canonical`]).
+#[must_use]
+pub fn boundary_loops(tris: &[[u32; 3]], canon: &[u32]) -> Vec<Vec<(u32, u32)>> {
+    let c = |v: u32| canon[v as usize];
+    let mut count: HashMap<(u32, u32), i32> = HashMap::new();
+    for t in tris {
+        for k in 0..3 {
+            let (a, b) = (c(t[k]), c(t[(k + 1) % 3]));
+            *count.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let mut edges = Vec::new();
+    for t in tris {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let (ca, cb) = (c(a), c(b));
+            if count[&(ca.min(cb), ca.max(cb))] == 1 {
+                edges.push((a, b));
+            }
+        }
+    }
+    // Loops: walk the edges end to start until back where a walk began.
+    // Rings that touch at a vertex come out as separate cycles.
+    let mut from: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (i, &(a, _)) in edges.iter().enumerate() {
+        from.entry(c(a)).or_default().push(i);
+    }
+    let mut used = vec![false; edges.len()];
+    let mut out = Vec::new();
+    for first in 0..edges.len() {
+        if used[first] {
+            continue;
+        }
+        let mut cycle = Vec::new();
+        let mut e = first;
+        loop {
+            used[e] = true;
+            cycle.push(edges[e]);
+            let end = c(edges[e].1);
+            let next = from
+                .get(&end)
+                .and_then(|list| list.iter().copied().find(|&k| !used[k]));
+            match next {
+                Some(k) => e = k,
+                None => break,
+            }
+        }
+        out.push(cycle);
+    }
+    out.sort_by_key(|l| std::cmp::Reverse(l.len()));
+    out
 }
 
 #[cfg(test)]

@@ -2,7 +2,8 @@
 //! articulates to the joint angles and the sweeps follow it ([`Posed`]);
 //! then the [`Pipeline`] runs the stages on that one value, in order:
 //! Eq. (1) and blending → the palm-control surface and Eq. (2) → folding →
-//! collision detection and response → normals. Everything that does not
+//! collision detection and response → the flesh's volume given back (then
+//! folding and the response once more) → normals. Everything that does not
 //! depend on the pose (bindings, weights, primitives, welding) is built once
 //! with the pipeline, and every buffer an update writes is allocated then.
 
@@ -16,6 +17,7 @@ use crate::hand::model::mesh::{compute_normals, Mesh, WeldMap};
 use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, JOINT_COUNT};
 use crate::hand::stages::binding::{self, Bindings};
 use crate::hand::stages::collide::{Collisions, Response, Settings};
+use crate::hand::stages::flesh::Flesh;
 use crate::hand::stages::fold::Folding;
 use crate::hand::stages::palm::Palm;
 use crate::hand::stages::sweep::Sweep;
@@ -110,6 +112,10 @@ pub struct Options {
     /// Push skin out of contacts and objects (default on;
     /// [`crate::hand::stages::collide`]). Off, contacts are still reported.
     pub resolve_collisions: bool,
+    /// Give every slice of the hand its rest volume back after folding and
+    /// the response, as a bulge beside creases and contacts (default on;
+    /// [`crate::hand::stages::flesh`]).
+    pub keep_volume: bool,
 }
 
 impl Default for Options {
@@ -118,6 +124,7 @@ impl Default for Options {
             palm_surface: true,
             fold_at_joints: true,
             resolve_collisions: true,
+            keep_volume: true,
         }
     }
 }
@@ -131,6 +138,7 @@ pub struct Pipeline {
     pub(crate) folding: Folding,
     pub(crate) collisions: Collisions,
     response: Response,
+    pub(crate) flesh: Flesh,
     pub(crate) skinning: Skinning,
     weld: WeldMap,
     pub(crate) options: Options,
@@ -170,6 +178,7 @@ impl Pipeline {
             Settings::default(),
         )?;
         let response = Response::new(&collisions, n);
+        let flesh = Flesh::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &rest.sweeps, rig, n);
         Ok(Pipeline {
             bindings,
@@ -177,6 +186,7 @@ impl Pipeline {
             folding,
             collisions,
             response,
+            flesh,
             skinning,
             weld,
             options: Options::default(),
@@ -211,7 +221,9 @@ impl Pipeline {
     }
 
     /// Deforms the skin to `posed`: Eq. (1) and blending → palm surface and
-    /// Eq. (2) → folding → collisions → normals, or a skinning baseline.
+    /// Eq. (2) → folding → collisions → the flesh's volume (then folding and
+    /// the response once more, so the bulges stay clear) → normals, or a
+    /// skinning baseline.
     /// Allocates nothing.
     pub fn run(&mut self, rest_mesh: &Mesh, posed: &Posed) {
         if self.method == Method::Sweep {
@@ -231,6 +243,9 @@ impl Pipeline {
             // The palm planes still follow the (sweeps') palm.
             self.palm.track(&self.deformed);
         }
+        if self.options.keep_volume {
+            self.flesh.mark(&self.deformed);
+        }
         if self.options.fold_at_joints {
             self.folding.apply(posed, &mut self.deformed);
         }
@@ -240,6 +255,17 @@ impl Pipeline {
             self.response.apply(&self.collisions, &mut self.deformed);
         } else {
             self.collisions.detect(posed, &self.palm, None);
+        }
+        if self.options.keep_volume {
+            self.flesh.apply(posed, &mut self.deformed);
+            // The bulges stay on their side of the joints and out of the
+            // contacts: one more pass of each (the contacts found above).
+            if self.options.fold_at_joints {
+                self.folding.apply(posed, &mut self.deformed);
+            }
+            if self.options.resolve_collisions {
+                self.response.apply(&self.collisions, &mut self.deformed);
+            }
         }
     }
 

@@ -31,10 +31,9 @@
 
 pub mod intersect;
 
-use std::collections::HashMap;
-
 use glam::{DVec3, Vec3};
 
+use crate::geom::weld::boundary_loops;
 use crate::geom::Frame;
 use crate::hand::model::skeleton::{BONE_COUNT, BONE_START};
 use crate::hand::{Digit, Hand};
@@ -194,59 +193,6 @@ impl Regions {
     pub fn rest_volumes(&self) -> &[f64] {
         &self.rest_volumes
     }
-}
-
-/// The open boundary of a set of triangles, as loops of directed edges
-/// (edges compared through the weld map).
-fn boundary_loops(tris: &[[u32; 3]], canon: &[u32]) -> Vec<Vec<(u32, u32)>> {
-    let c = |v: u32| canon[v as usize];
-    let mut count: HashMap<(u32, u32), i32> = HashMap::new();
-    for t in tris {
-        for k in 0..3 {
-            let (a, b) = (c(t[k]), c(t[(k + 1) % 3]));
-            *count.entry((a.min(b), a.max(b))).or_default() += 1;
-        }
-    }
-    let mut edges = Vec::new();
-    for t in tris {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let (ca, cb) = (c(a), c(b));
-            if count[&(ca.min(cb), ca.max(cb))] == 1 {
-                edges.push((a, b));
-            }
-        }
-    }
-    // Loops: walk the edges end to start until back where a walk began.
-    // Rings that touch at a vertex come out as separate cycles.
-    let mut from: HashMap<u32, Vec<usize>> = HashMap::new();
-    for (i, &(a, _)) in edges.iter().enumerate() {
-        from.entry(c(a)).or_default().push(i);
-    }
-    let mut used = vec![false; edges.len()];
-    let mut out = Vec::new();
-    for first in 0..edges.len() {
-        if used[first] {
-            continue;
-        }
-        let mut cycle = Vec::new();
-        let mut e = first;
-        loop {
-            used[e] = true;
-            cycle.push(edges[e]);
-            let end = c(edges[e].1);
-            let next = from
-                .get(&end)
-                .and_then(|list| list.iter().copied().find(|&k| !used[k]));
-            match next {
-                Some(k) => e = k,
-                None => break,
-            }
-        }
-        out.push(cycle);
-    }
-    out.sort_by_key(|l| std::cmp::Reverse(l.len()));
-    out
 }
 
 /// The metacarpal–skin flesh of the palm (see the module docs).

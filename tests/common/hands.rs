@@ -41,3 +41,20 @@ pub fn hold_ball(h: &mut Hand) -> u32 {
     h.grasp(id).unwrap();
     id
 }
+
+/// A ball of `radius` metres resting 4 mm off the middle of the flat palm,
+/// grasped. Returns its id.
+pub fn hold_ball_radius(h: &mut Hand, radius: f32) -> u32 {
+    h.set_preset("flat").unwrap();
+    h.update();
+    let basis = h.palm().surface().basis_at(0.55, 0.5);
+    let (p, n) = h.palm().point_normal(&basis);
+    let id = h
+        .add_object(Shape::Sphere {
+            center: p + n * (radius + 0.004),
+            radius,
+        })
+        .unwrap();
+    h.grasp(id).unwrap();
+    id
+}

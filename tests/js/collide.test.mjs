@@ -108,6 +108,12 @@ test('options: folding and the response can be turned off and read back; interva
   const off = hand.positions().slice();
   assert.ok(on.some((x, i) => Math.abs(x - off[i]) > 1e-4), 'folding and the response move skin at fist');
   assert.equal(hand.getOption('foldAtJoints'), 0);
+  assert.equal(hand.getOption('keepVolume'), 1);
+  hand.setOption('keepVolume', false);
+  hand.update();
+  const lean = hand.positions().slice();
+  assert.equal(hand.getOption('keepVolume'), 0);
+  assert.ok(lean.some((x, i) => Math.abs(x - off[i]) > 1e-4), 'the flesh moves skin at fist');
   // Contacts are still reported with the response off.
   assert.ok(contacts(hand).length > 0);
   const before = hand.collisionDebug();

@@ -11,9 +11,12 @@
 //!   Joints).
 //! - [`collide`]: collision primitives, contacts, objects and the response
 //!   (§Collision among Fingers, Thumb and Palm).
+//! - [`flesh`]: every slice of the hand keeps its rest volume (not in the
+//!   paper).
 
 pub mod binding;
 pub mod collide;
+pub mod flesh;
 pub mod fold;
 pub mod palm;
 pub mod sweep;

@@ -170,6 +170,14 @@ impl Response {
                 }
             }
         }
+        self.moved = moved + Response::push_out_of_objects(collisions, positions);
+    }
+
+    /// Pushes skin inside `collisions`' objects out to their surfaces (they
+    /// are rigid), softly. Returns how many vertices moved. Allocates
+    /// nothing.
+    pub fn push_out_of_objects(collisions: &Collisions, positions: &mut [Vec3]) -> u32 {
+        let mut moved = 0;
         for obj in &collisions.objects {
             for p in positions.iter_mut() {
                 let (dist, n) = obj.shape.distance(*p);
@@ -180,6 +188,6 @@ impl Response {
                 }
             }
         }
-        self.moved = moved;
+        moved
     }
 }

@@ -1,0 +1,327 @@
+//! Keeping the flesh: every phalanx, and the palm, gets back the volume it
+//! had at rest after folding and the collision response (the paper has no
+//! such stage).
+//!
+//! A bent sweep turns its cross-sections about the joint; where it turns
+//! tighter than the palmar skin lies from the axis, the inner side folds
+//! into the flesh and folding removes it; pressed pads are pushed flat by
+//! the response. Each takes volume away that a real finger keeps: flesh is
+//! nearly incompressible, so what a crease or a contact pushes in bulges
+//! out beside it.
+//!
+//! **Pieces.** A vertex belongs to a phalanx by its main digit and its `t`
+//! on that digit's sweep (between the joints at either end; through the
+//! weld, so a seam does not split one), or else to the palm (with the back
+//! of the hand, the thumb's metacarpal and the wrist). A triangle belongs to
+//! a piece when its three vertices do. Each piece's open boundary (its
+//! loops, where it meets the next piece) is closed by a fan from each loop's
+//! current centroid, so a piece's volume (signed tetrahedra) is kept by a
+//! rigid motion of it, and at rest it is the piece's flesh.
+//!
+//! **Weights.** Each vertex takes a share of the two pieces around its `t`:
+//! the weight moves linearly from one phalanx to the next between their
+//! middles, and from the palm to the first phalanx over half that
+//! phalanx's length either side of the knuckle. The shares are a partition
+//! of unity along the digit, so the correction is continuous.
+//!
+//! **Restoring.** Each update, the pieces' volumes are measured and the
+//! deficit (or surplus) of each is spread over its vertices along the
+//! sweep's radial direction (out from the axis, in the cross-sectional
+//! plane; out of the tip beyond it), in proportion to how much each one's
+//! move changes the volume (the volume's gradient, a third of the area
+//! vectors around the vertex). Skin that folding or the response moved is
+//! where the flesh is pressed: it stays put (its share fades out over
+//! [`PRESSED`] of push), so the volume comes back as a bulge beside the
+//! crease or the contact patch. [`STEPS`] Newton steps bring every piece
+//! within a fraction of a percent of its rest volume.
+
+use glam::{Vec3, Vec3A};
+
+use crate::geom::weld::{boundary_loops, canonical};
+use crate::hand::pipeline::Posed;
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::smoothstep;
+use crate::hand::stages::sweep::{Sweep, SweepPoint};
+
+/// Push (by folding or the response) at which a vertex no longer takes a
+/// share of its piece's correction, metres.
+pub const PRESSED: f32 = 0.0008;
+
+/// The largest correction of one piece in one step, metres along the
+/// radial direction.
+const MAX_STEP: f32 = 0.002;
+
+/// Newton steps per update.
+pub const STEPS: usize = 3;
+
+/// A boundary edge of a piece, closed by a fan to its loop's centroid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cap {
+    lp: u32,
+    a: u32,
+    b: u32,
+}
+
+/// A vertex's share of the correction: `wa` of piece `a`, `wb` of `b`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Share {
+    vertex: u32,
+    a: u32,
+    b: u32,
+    wa: f32,
+    wb: f32,
+    /// Its sweep and where on it, with its offset in the sweep frame.
+    sweep: u8,
+    at: SweepPoint,
+    local: Vec3,
+}
+
+/// The pieces of a hand and the scratch one update uses.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Flesh {
+    /// Rest volume of each piece: the phalanges digit by digit, base to
+    /// tip, then the palm.
+    rest: Vec<f32>,
+    /// Triangles piece by piece: piece `k`'s are
+    /// `tris[tri_start[k]..tri_start[k + 1]]`.
+    tris: Vec<[u32; 3]>,
+    tri_start: Vec<u32>,
+    caps: Vec<Cap>,
+    /// Each boundary loop's piece and number of edges.
+    loops: Vec<(u32, u32)>,
+    shares: Vec<Share>,
+    // Scratch.
+    centroid: Vec<Vec3A>,
+    volume: Vec<f32>,
+    denom: Vec<f32>,
+    scale: Vec<f32>,
+    before: Vec<Vec3>,
+    grad: Vec<Vec3A>,
+    dir: Vec<Vec3A>,
+    free: Vec<f32>,
+}
+
+impl Flesh {
+    /// Cuts the hand into pieces at rest and measures them.
+    #[must_use]
+    pub fn new(rest: &[Vec3], indices: &[u32], sweeps: &[Sweep; 5], bindings: &Bindings) -> Flesh {
+        let n = rest.len();
+        // Joint parameters from the MCP to the tip, and each digit's first
+        // phalanx piece.
+        let cuts: [Vec<f32>; 5] = std::array::from_fn(|k| {
+            let s = &sweeps[k];
+            (1..s.digit.joints().len())
+                .map(|j| s.joint_param(j))
+                .collect()
+        });
+        let mut first = [0usize; 6];
+        for k in 0..5 {
+            first[k + 1] = first[k] + cuts[k].len() - 1;
+        }
+        let palm = first[5];
+        let pieces = palm + 1;
+        let t_on = |v: usize, k: usize| {
+            bindings
+                .of(v)
+                .iter()
+                .find(|b| b.sweep as usize == k)
+                .map_or(0.0, |b| b.t())
+        };
+        // Place along digit k: the phalanx index plus the fraction of it
+        // (negative before the MCP, in units of the first phalanx).
+        let place = |k: usize, t: f32| {
+            let c = &cuts[k];
+            if t < c[0] {
+                return (t - c[0]) / (c[1] - c[0]);
+            }
+            let i = c.partition_point(|&e| e <= t).clamp(1, c.len() - 1) - 1;
+            i as f32 + ((t - c[i]) / (c[i + 1] - c[i])).min(1.0)
+        };
+        let canon = canonical(rest);
+        let piece_of = |v: usize| {
+            let v = canon[v] as usize;
+            let k = bindings.primary[v].index();
+            let x = place(k, t_on(v, k));
+            if x < 0.0 {
+                palm as u32
+            } else {
+                (first[k] + (x as usize).min(cuts[k].len() - 2)) as u32
+            }
+        };
+        let mut shares = Vec::with_capacity(n);
+        for v in 0..n {
+            let k = bindings.primary[v].index();
+            let Some(b) = bindings.of(v).iter().find(|b| b.sweep as usize == k) else {
+                continue;
+            };
+            let last = cuts[k].len() - 2;
+            let x = place(k, b.t());
+            let (a, bb, wb) = if x < 0.5 {
+                // Palm to the first phalanx, across the knuckle.
+                let s = smoothstep(x + 0.5);
+                (palm, first[k], s)
+            } else {
+                let y = (x - 0.5).min(last as f32);
+                let i = (y.floor() as usize).min(last.saturating_sub(1));
+                (
+                    first[k] + i,
+                    first[k] + (i + 1).min(last),
+                    (y - i as f32).clamp(0.0, 1.0),
+                )
+            };
+            shares.push(Share {
+                vertex: v as u32,
+                a: a as u32,
+                b: bb as u32,
+                wa: 1.0 - wb,
+                wb,
+                sweep: k as u8,
+                at: b.at,
+                local: b.local,
+            });
+        }
+        let mut by_piece: Vec<Vec<[u32; 3]>> = vec![Vec::new(); pieces];
+        // A face given twice (through the weld) counts once.
+        let mut seen = std::collections::HashSet::new();
+        for t in indices.chunks_exact(3) {
+            let mut key = [t[0], t[1], t[2]].map(|v| canon[v as usize]);
+            key.sort_unstable();
+            if !seen.insert(key) {
+                continue;
+            }
+            let p = piece_of(t[0] as usize);
+            if t[1..].iter().all(|&v| piece_of(v as usize) == p) {
+                by_piece[p as usize].push([t[0], t[1], t[2]]);
+            }
+        }
+        let mut tris = Vec::new();
+        let mut tri_start = vec![0u32];
+        let mut caps = Vec::new();
+        let mut loops = Vec::new();
+        for (p, list) in by_piece.iter().enumerate() {
+            tris.extend_from_slice(list);
+            tri_start.push(tris.len() as u32);
+            for lp in boundary_loops(list, &canon) {
+                let id = loops.len() as u32;
+                loops.push((p as u32, lp.len() as u32));
+                caps.extend(lp.into_iter().map(|(a, b)| Cap { lp: id, a, b }));
+            }
+        }
+        let mut out = Flesh {
+            rest: vec![0.0; pieces],
+            tris,
+            tri_start,
+            caps,
+            centroid: vec![Vec3A::ZERO; loops.len()],
+            loops,
+            shares,
+            volume: vec![0.0; pieces],
+            denom: vec![0.0; pieces],
+            scale: vec![0.0; pieces],
+            before: vec![Vec3::ZERO; n],
+            grad: vec![Vec3A::ZERO; n],
+            dir: vec![Vec3A::ZERO; n],
+            free: vec![0.0; n],
+        };
+        out.measure(rest);
+        out.rest.copy_from_slice(&out.volume);
+        out
+    }
+
+    /// Number of pieces (the phalanges and the palm).
+    #[must_use]
+    pub fn piece_count(&self) -> usize {
+        self.rest.len()
+    }
+
+    /// Each piece's volume for these positions, over its rest volume.
+    #[must_use]
+    pub fn ratios(&mut self, positions: &[Vec3]) -> Vec<f32> {
+        self.measure(positions);
+        self.volume
+            .iter()
+            .zip(&self.rest)
+            .map(|(v, r)| v / r)
+            .collect()
+    }
+
+    /// Remembers the skin before folding and the response, to tell later
+    /// which skin they pressed.
+    pub fn mark(&mut self, positions: &[Vec3]) {
+        self.before[..positions.len()].copy_from_slice(positions);
+    }
+
+    /// Each piece's volume for these positions (into `self.volume`) and the
+    /// volume's gradient at each vertex (into `self.grad`).
+    fn measure(&mut self, p: &[Vec3]) {
+        self.grad.iter_mut().for_each(|g| *g = Vec3A::ZERO);
+        let tet = |a: Vec3A, b: Vec3A, c: Vec3A| a.dot(b.cross(c)) / 6.0;
+        for (k, w) in self.tri_start.windows(2).enumerate() {
+            let mut vol = 0.0;
+            for t in &self.tris[w[0] as usize..w[1] as usize] {
+                let [ia, ib, ic] = t.map(|i| i as usize);
+                let (a, b, c) = (Vec3A::from(p[ia]), Vec3A::from(p[ib]), Vec3A::from(p[ic]));
+                vol += tet(a, b, c);
+                let g = (b - a).cross(c - a) / 6.0;
+                self.grad[ia] += g;
+                self.grad[ib] += g;
+                self.grad[ic] += g;
+            }
+            self.volume[k] = vol;
+        }
+        self.centroid.iter_mut().for_each(|c| *c = Vec3A::ZERO);
+        for cap in &self.caps {
+            self.centroid[cap.lp as usize] += Vec3A::from(p[cap.a as usize]);
+        }
+        for (c, &(_, n)) in self.centroid.iter_mut().zip(&self.loops) {
+            *c /= n as f32;
+        }
+        for cap in &self.caps {
+            let o = self.centroid[cap.lp as usize];
+            let piece = self.loops[cap.lp as usize].0 as usize;
+            let (a, b) = (
+                Vec3A::from(p[cap.a as usize]),
+                Vec3A::from(p[cap.b as usize]),
+            );
+            // The fan runs against the piece's own boundary edge.
+            self.volume[piece] += tet(o, b, a);
+        }
+    }
+
+    /// Gives each piece its rest volume back (see the module docs).
+    /// Allocates nothing.
+    pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
+        let sweeps = &posed.sweeps;
+        for sh in &self.shares {
+            let v = sh.vertex as usize;
+            let (m, _) = sweeps[sh.sweep as usize].table.frame(sh.at);
+            self.dir[v] = Vec3A::from(m * sh.local).normalize_or_zero();
+            let pushed = (positions[v] - self.before[v]).length();
+            self.free[v] = 1.0 - smoothstep(pushed / PRESSED);
+        }
+        for _ in 0..STEPS {
+            self.measure(positions);
+            self.denom.iter_mut().for_each(|d| *d = 0.0);
+            for sh in &self.shares {
+                let v = sh.vertex as usize;
+                let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
+                self.denom[sh.a as usize] += sh.wa * g;
+                self.denom[sh.b as usize] += sh.wb * g;
+            }
+            for k in 0..self.rest.len() {
+                let d = self.denom[k];
+                self.scale[k] = if d > 1e-12 {
+                    ((self.rest[k] - self.volume[k]) / d).clamp(-MAX_STEP, MAX_STEP)
+                } else {
+                    0.0
+                };
+            }
+            for sh in &self.shares {
+                let v = sh.vertex as usize;
+                let step = (sh.wa * self.scale[sh.a as usize] + sh.wb * self.scale[sh.b as usize])
+                    * self.free[v];
+                positions[v] += Vec3::from(self.dir[v] * step);
+            }
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! The flesh's volume (`src/hand/stages/flesh.rs`): every phalanx and the
+//! palm get their rest volume back, the rest pose is left alone, and the
+//! bulges stay continuous in the pose.
+
+#[path = "common/hands.rs"]
+mod hands;
+
+use sweephand::hand::pipeline::Options;
+use sweephand::hand::{Hand, Side};
+use sweephand::quality::Regions;
+
+fn both() -> Vec<(&'static str, Hand)> {
+    vec![
+        ("default", Hand::default_hand(Side::Right, 3000).unwrap()),
+        ("webxr", hands::webxr()),
+        (
+            "default left",
+            Hand::default_hand(Side::Left, 3000).unwrap(),
+        ),
+    ]
+}
+
+fn largest_move(a: &[f32], b: &[f32]) -> f32 {
+    a.chunks_exact(3)
+        .zip(b.chunks_exact(3))
+        .map(|(p, q)| {
+            let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        })
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn the_rest_pose_is_left_as_it_is() {
+    for (name, mut h) in both() {
+        h.set_preset("rest").unwrap();
+        h.update();
+        let on = h.positions().to_vec();
+        h.set_options(Options {
+            keep_volume: false,
+            ..h.options()
+        });
+        h.update();
+        let far = largest_move(&on, h.positions());
+        assert!(far < 1e-6, "{name}: the flesh moved skin {far} m at rest");
+    }
+}
+
+/// Alone (folding and the response off), the stage brings every phalanx
+/// and the palm within a percent of its rest volume, where the sweeps lose
+/// up to a tenth.
+#[test]
+fn alone_it_gives_every_piece_its_volume_back() {
+    for (name, mut h) in both() {
+        let regions = Regions::new(&h);
+        for pose in ["fist", "point", "pinch", "thumbs-up"] {
+            h.set_preset(pose).unwrap();
+            let mut worst = [0.0f64; 2];
+            for (k, keep) in [false, true].into_iter().enumerate() {
+                h.set_options(Options {
+                    fold_at_joints: false,
+                    resolve_collisions: false,
+                    keep_volume: keep,
+                    ..h.options()
+                });
+                h.update();
+                let r = regions.ratios(h.deformed());
+                // Every region but the whole hand, which the pieces tile.
+                worst[k] = r[..r.len() - 1]
+                    .iter()
+                    .map(|v| (v - 1.0).abs())
+                    .fold(0.0, f64::max);
+            }
+            println!(
+                "{name} {pose}: worst piece off by {:.4} without, {:.4} with",
+                worst[0], worst[1]
+            );
+            assert!(
+                worst[0] > 0.02,
+                "{name} {pose}: nothing to give back ({})",
+                worst[0]
+            );
+            assert!(
+                worst[1] < 0.01,
+                "{name} {pose}: a piece is off by {:.4}",
+                worst[1]
+            );
+        }
+    }
+}
+
+/// With every stage on, the flesh lowers the intersections the sweeps
+/// leave at a fist of the WebXR hand and keeps the pieces nearer their
+/// volume than without it.
+#[test]
+fn with_every_stage_it_keeps_more_flesh() {
+    let mut h = hands::webxr();
+    let regions = Regions::new(&h);
+    h.set_preset("fist").unwrap();
+    let mut worst = [0.0f64; 2];
+    for (k, keep) in [false, true].into_iter().enumerate() {
+        h.set_options(Options {
+            keep_volume: keep,
+            ..Options::default()
+        });
+        h.update();
+        let r = regions.ratios(h.deformed());
+        worst[k] = r.iter().map(|v| (v - 1.0).abs()).fold(0.0, f64::max);
+    }
+    assert!(
+        worst[1] < 0.6 * worst[0],
+        "worst piece off by {:.4} with the flesh, {:.4} without",
+        worst[1],
+        worst[0]
+    );
+}
