@@ -11,17 +11,20 @@ use std::fmt::Write;
 mod hands;
 
 use sweephand::hand::baseline::skinning::Method;
+use sweephand::hand::pipeline::Options;
 use sweephand::hand::Hand;
 use sweephand::quality::{edge_stretch, intersect, twist_tests, PalmFlesh, Regions, TwistGauge};
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     // Every preset but `rest` (where every method gives the rest mesh).
-    let presets: &[&str] = if quick {
-        &["fist"]
+    let mut presets: Vec<&str> = if quick {
+        vec!["fist"]
     } else {
-        &Hand::preset_names()[1..]
+        Hand::preset_names()[1..].to_vec()
     };
+    // Holding a ball (tests/common/hands.rs: a 35 mm ball on the palm, grasped).
+    presets.push("grasp");
     let angles: Vec<u32> = if quick {
         vec![0, 90, 180]
     } else {
@@ -57,8 +60,9 @@ fn main() {
                 m.name()
             );
             for (pi, p) in presets.iter().enumerate() {
-                h.set_preset(p).expect("preset");
+                let ball = pose(&mut h, p);
                 h.update();
+                let sink = sink_mm(&h);
                 let ratios = regions.ratios(h.deformed());
                 let pairs = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len();
                 let st = edge_stretch(&rest, h.deformed(), h.indices());
@@ -66,7 +70,7 @@ fn main() {
                 let list: Vec<String> = ratios.iter().map(|r| format!("{r:.4}")).collect();
                 let _ = write!(
                     out,
-                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"crushMm\":{:.2},\"pairs\":{pairs},\"stretch\":{:.3},\"stretchP99\":{:.3},\"shrink\":{:.3}}}",
+                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"crushMm\":{:.2},\"sinkMm\":{sink:.2},\"pairs\":{pairs},\"stretch\":{:.3},\"stretchP99\":{:.3},\"shrink\":{:.3}}}",
                     if pi > 0 { "," } else { "" },
                     list.join(","),
                     crush * 1e3,
@@ -79,6 +83,9 @@ fn main() {
                     m.name(),
                     crush * 1e3
                 );
+                if let Some(id) = ball {
+                    h.remove_object(id).expect("the ball");
+                }
             }
             out.push_str("],\"twist\":[");
             h.set_preset("rest").expect("rest");
@@ -106,8 +113,93 @@ fn main() {
             }
             out.push_str("]}");
         }
+        // The sweeps stage by stage: what each one gains or loses.
+        out.push_str("],\"stages\":[");
+        h.set_method(Method::Sweep);
+        for (si, (stage, options)) in stages().into_iter().enumerate() {
+            h.set_options(options);
+            let _ = write!(
+                out,
+                "{}{{\"stage\":\"{stage}\",\"poses\":[",
+                if si > 0 { "," } else { "" }
+            );
+            for (pi, p) in presets.iter().enumerate() {
+                let ball = pose(&mut h, p);
+                h.update();
+                let ratios = regions.ratios(h.deformed());
+                let pairs = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len();
+                let list: Vec<String> = ratios.iter().map(|r| format!("{r:.4}")).collect();
+                let _ = write!(
+                    out,
+                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"sinkMm\":{:.2},\"pairs\":{pairs}}}",
+                    if pi > 0 { "," } else { "" },
+                    list.join(","),
+                    sink_mm(&h)
+                );
+                if let Some(id) = ball {
+                    h.remove_object(id).expect("the ball");
+                }
+            }
+            out.push_str("]}");
+        }
+        h.set_options(Options::default());
         out.push_str("]}");
     }
     out.push_str("]}");
     println!("{out}");
+}
+
+/// Poses the hand: a preset, or `grasp` (a ball grasped; its id returned).
+fn pose(h: &mut Hand, p: &str) -> Option<u32> {
+    if p == "grasp" {
+        Some(hands::hold_ball(h))
+    } else {
+        h.set_preset(p).expect("preset");
+        None
+    }
+}
+
+/// How deep the skin sinks into the objects, mm.
+fn sink_mm(h: &Hand) -> f32 {
+    h.objects()
+        .iter()
+        .flat_map(|o| h.deformed().iter().map(|&p| -o.shape.distance(p).0))
+        .fold(0.0f32, f32::max)
+        * 1e3
+}
+
+/// The pipeline's stages added one at a time.
+fn stages() -> [(&'static str, Options); 5] {
+    let none = Options {
+        palm_surface: false,
+        fold_at_joints: false,
+        resolve_collisions: false,
+        keep_volume: false,
+    };
+    [
+        ("sweeps only", none),
+        (
+            "+ palm surface",
+            Options {
+                palm_surface: true,
+                ..none
+            },
+        ),
+        (
+            "+ folding",
+            Options {
+                palm_surface: true,
+                fold_at_joints: true,
+                ..none
+            },
+        ),
+        (
+            "+ response",
+            Options {
+                keep_volume: false,
+                ..Options::default()
+            },
+        ),
+        ("+ flesh (every feature)", Options::default()),
+    ]
 }

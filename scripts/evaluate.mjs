@@ -18,7 +18,7 @@ const DOCS = join(ROOT, 'docs');
 const SHOTS = join(DOCS, 'quality');
 const METHOD_NAMES = { sweep: 'sweeps (paper)', lbs: 'LBS', dqs: 'DQS' };
 const HAND_NAMES = { default: 'default hand', webxr: 'WebXR generic hand' };
-const TARGET = { segLo: 0.93, segHi: 1.07, crushMm: 1, pairs: 0, twist: 0.9 };
+const TARGET = { segLo: 0.97, segHi: 1.03, handLo: 0.98, handHi: 1.02, crushMm: 1, pairs: 0, twist: 0.95, sinkMm: 0.5 };
 
 function metrics() {
   console.log('[evaluate] cargo run --release --example evaluate');
@@ -63,7 +63,14 @@ async function renders(data) {
             ([pose, m]) => {
               const s = window.__sweephand;
               s.setMethod(m);
-              s.viewer.setPreset(pose, 0);
+              // The grasp is the page's ball, held.
+              s.viewer.setBall(false);
+              if (pose === 'grasp') {
+                s.viewer.setPreset('flat', 0);
+                s.viewer.setBall(true);
+              } else {
+                s.viewer.setPreset(pose, 0);
+              }
               s.viewer.setView(0.45, 0.3, 0.9);
             },
             [pose, m],
@@ -77,6 +84,7 @@ async function renders(data) {
           files[`${hand.name}/${pose}/${m}`] = `quality/${file}`;
         }
       }
+      await page.evaluate(() => window.__sweephand.viewer.setBall(false));
     }
     if (problems.length) throw new Error(`the page reported errors: ${problems.join('; ')}`);
   } finally {
@@ -109,8 +117,9 @@ function report(data, files) {
     '`cargo run --release --example evaluate`, code in `src/quality/`; the',
     'renders are the demo page in headless Chromium). Same meshes, skeleton and',
     'poses for every method. *sweeps* is the paper\'s method as the crate runs',
-    'it by default: control sweeps, palm-control surface, folding at joints and',
-    'the collision response. *LBS* and *DQS* are linear blend and dual',
+    'it by default: control sweeps, palm-control surface, folding at joints,',
+    'the collision response and the flesh\'s volume given back',
+    '(`src/hand/stages/flesh.rs`). *LBS* and *DQS* are linear blend and dual',
     'quaternion skinning driven by the same skeleton: the WebXR hand with its',
     'file\'s skin weights, the default hand with smooth weights derived from the',
     'sweep binding (`src/hand/skinning.rs`). The baselines have no palm surface,',
@@ -128,6 +137,7 @@ function report(data, files) {
     '- **Crush**: how much thinner (mm) the flesh between a metacarpal and the',
     '  palmar skin just short of its MCP gets than at rest (thinnest of four).',
     '- **Pairs**: pairs of skin triangles that intersect (exact test).',
+    '- **Sink**: how deep (mm) the skin lies inside a held object (grasp only).',
     '- **Stretch**: largest edge length ratio posed / rest (99th percentile in',
     '  brackets); **shrink**: the smallest.',
     '- **Twist**: a phalanx turned about its own axis, 0° to 180°: the smallest',
@@ -139,39 +149,51 @@ function report(data, files) {
     '',
   );
   // Headline: the fist, and the worst over presets.
-  push('## Headline', '', 'Worst over the presets (flat, relaxed, fist, victory, point, ok, pinch, thumbs-up); twist at 180°.', '');
-  push('| hand | method | segment volume | palm | crush (mm) | pairs (fist) | pairs (max) | twist thumb | twist index |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+  push('## Headline', '', 'Worst over the poses (flat, relaxed, fist, victory, point, ok, pinch, thumbs-up, grasp); twist at 180°.', '');
+  push('| hand | method | segment volume | palm | hand | crush (mm) | sink (mm) | pairs (fist) | pairs (max) | twist thumb | twist index |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
   for (const hand of data.hands) {
     for (const m of hand.methods) {
-      let lo = Infinity, hi = -Infinity, palmLo = Infinity, crush = 0, pairs = 0;
+      let lo = Infinity, hi = -Infinity, palmLo = Infinity, wholeLo = Infinity, wholeHi = -Infinity, crush = 0, pairs = 0, sink = 0;
       for (const p of m.poses) {
         const s = segStats(hand, p);
         lo = Math.min(lo, s.lo);
         hi = Math.max(hi, s.hi);
         palmLo = Math.min(palmLo, s.palm);
+        wholeLo = Math.min(wholeLo, s.whole);
+        wholeHi = Math.max(wholeHi, s.whole);
+        sink = Math.max(sink, p.sinkMm);
         crush = Math.max(crush, p.crushMm);
         pairs = Math.max(pairs, p.pairs);
       }
       const fist = m.poses.find((p) => p.pose === 'fist');
       const tw = m.twist.map((t) => t.radius[t.radius.length - 1]);
-      push(`| ${HAND_NAMES[hand.name]} | ${METHOD_NAMES[m.method]} | ${f2(lo)}–${f2(hi)} | ${f2(palmLo)} | ${f2(crush)} | ${fist?.pairs ?? '–'} | ${pairs} | ${f2(tw[0])} | ${f2(tw[1])} |`);
+      push(`| ${HAND_NAMES[hand.name]} | ${METHOD_NAMES[m.method]} | ${f2(lo)}–${f2(hi)} | ${f2(palmLo)} | ${f2(wholeLo)}–${f2(wholeHi)} | ${f2(crush)} | ${f2(sink)} | ${fist?.pairs ?? '–'} | ${pairs} | ${f2(tw[0])} | ${f2(tw[1])} |`);
     }
   }
   push(
     '',
-    `Targets for *sweeps*: every segment within [${TARGET.segLo}, ${TARGET.segHi}], ${TARGET.pairs} intersecting pairs, crush under ${TARGET.crushMm} mm, twist radius ≥ ${TARGET.twist}.`,
+    `Targets for *sweeps*: every segment within [${TARGET.segLo}, ${TARGET.segHi}], the whole hand within [${TARGET.handLo}, ${TARGET.handHi}], ${TARGET.pairs} intersecting pairs, crush under ${TARGET.crushMm} mm, skin at most ${TARGET.sinkMm} mm inside a held object, twist radius ≥ ${TARGET.twist}.`,
     '',
   );
   for (const hand of data.hands) {
     push(`## ${HAND_NAMES[hand.name]} (${hand.vertices.toLocaleString('en')} vertices)`, '');
     push(`Rest flesh under the MCPs: ${hand.palmFleshMm} mm. LBS/DQS weights: ${hand.weightsFromFile ? "the file's own" : 'derived from the sweep binding'}.`, '');
-    push('| pose | method | segments (min – max) | palm | hand | crush (mm) | pairs | stretch | shrink |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+    push('| pose | method | segments (min – max) | palm | hand | crush (mm) | sink (mm) | pairs | stretch | shrink |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
     const poses = hand.methods[0].poses.map((p) => p.pose);
     for (const pose of poses) {
       for (const m of hand.methods) {
         const p = m.poses.find((x) => x.pose === pose);
         const s = segStats(hand, p);
-        push(`| ${pose} | ${METHOD_NAMES[m.method]} | ${f3(s.lo)} (${s.loName}) – ${f3(s.hi)} (${s.hiName}) | ${f3(s.palm)} | ${f3(s.whole)} | ${f2(p.crushMm)} | ${p.pairs} | ${f2(p.stretch)} (${f2(p.stretchP99)}) | ${f2(p.shrink)} |`);
+        push(`| ${pose} | ${METHOD_NAMES[m.method]} | ${f3(s.lo)} (${s.loName}) – ${f3(s.hi)} (${s.hiName}) | ${f3(s.palm)} | ${f3(s.whole)} | ${f2(p.crushMm)} | ${f2(p.sinkMm)} | ${p.pairs} | ${f2(p.stretch)} (${f2(p.stretchP99)}) | ${f2(p.shrink)} |`);
+      }
+    }
+    push('', '### Stage by stage (sweeps)', '', 'Each row adds one stage of the pipeline to the one above: what it gains or loses.', '');
+    push('| pose | stages | segments (min – max) | palm | hand | pairs | sink (mm) |', '| --- | --- | --- | --- | --- | --- | --- |');
+    for (const pose of poses) {
+      for (const st of hand.stages) {
+        const p = st.poses.find((x) => x.pose === pose);
+        const s = segStats(hand, p);
+        push(`| ${pose} | ${st.stage} | ${f3(s.lo)} (${s.loName}) – ${f3(s.hi)} (${s.hiName}) | ${f3(s.palm)} | ${f3(s.whole)} | ${p.pairs} | ${f2(p.sinkMm)} |`);
       }
     }
     push('', '### Twist', '');

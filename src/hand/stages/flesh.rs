@@ -32,8 +32,8 @@
 //! vectors around the vertex). Skin that folding or the response moved is
 //! where the flesh is pressed: it stays put (its share fades out over
 //! [`PRESSED`] of push), so the volume comes back as a bulge beside the
-//! crease or the contact patch. [`STEPS`] Newton steps bring every piece
-//! within a fraction of a percent of its rest volume.
+//! crease or the contact patch. [`STEPS`] Newton steps (the gradient taken
+//! at the first) bring every piece within a percent of its rest volume.
 
 use glam::{Vec3, Vec3A};
 
@@ -223,7 +223,7 @@ impl Flesh {
             dir: vec![Vec3A::ZERO; n],
             free: vec![0.0; n],
         };
-        out.measure(rest);
+        out.measure(rest, false);
         out.rest.copy_from_slice(&out.volume);
         out
     }
@@ -237,7 +237,7 @@ impl Flesh {
     /// Each piece's volume for these positions, over its rest volume.
     #[must_use]
     pub fn ratios(&mut self, positions: &[Vec3]) -> Vec<f32> {
-        self.measure(positions);
+        self.measure(positions, false);
         self.volume
             .iter()
             .zip(&self.rest)
@@ -251,10 +251,12 @@ impl Flesh {
         self.before[..positions.len()].copy_from_slice(positions);
     }
 
-    /// Each piece's volume for these positions (into `self.volume`) and the
-    /// volume's gradient at each vertex (into `self.grad`).
-    fn measure(&mut self, p: &[Vec3]) {
-        self.grad.iter_mut().for_each(|g| *g = Vec3A::ZERO);
+    /// Each piece's volume for these positions (into `self.volume`) and,
+    /// with `grad`, the volume's gradient at each vertex (into `self.grad`).
+    fn measure(&mut self, p: &[Vec3], grad: bool) {
+        if grad {
+            self.grad.iter_mut().for_each(|g| *g = Vec3A::ZERO);
+        }
         let tet = |a: Vec3A, b: Vec3A, c: Vec3A| a.dot(b.cross(c)) / 6.0;
         for (k, w) in self.tri_start.windows(2).enumerate() {
             let mut vol = 0.0;
@@ -262,10 +264,12 @@ impl Flesh {
                 let [ia, ib, ic] = t.map(|i| i as usize);
                 let (a, b, c) = (Vec3A::from(p[ia]), Vec3A::from(p[ib]), Vec3A::from(p[ic]));
                 vol += tet(a, b, c);
-                let g = (b - a).cross(c - a) / 6.0;
-                self.grad[ia] += g;
-                self.grad[ib] += g;
-                self.grad[ic] += g;
+                if grad {
+                    let g = (b - a).cross(c - a) / 6.0;
+                    self.grad[ia] += g;
+                    self.grad[ib] += g;
+                    self.grad[ic] += g;
+                }
             }
             self.volume[k] = vol;
         }
@@ -299,14 +303,19 @@ impl Flesh {
             let pushed = (positions[v] - self.before[v]).length();
             self.free[v] = 1.0 - smoothstep(pushed / PRESSED);
         }
-        for _ in 0..STEPS {
-            self.measure(positions);
-            self.denom.iter_mut().for_each(|d| *d = 0.0);
-            for sh in &self.shares {
-                let v = sh.vertex as usize;
-                let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
-                self.denom[sh.a as usize] += sh.wa * g;
-                self.denom[sh.b as usize] += sh.wb * g;
+        for step in 0..STEPS {
+            // The gradient changes little over the steps: it is taken once.
+            if step == 0 {
+                self.measure(positions, true);
+                self.denom.iter_mut().for_each(|d| *d = 0.0);
+                for sh in &self.shares {
+                    let v = sh.vertex as usize;
+                    let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
+                    self.denom[sh.a as usize] += sh.wa * g;
+                    self.denom[sh.b as usize] += sh.wb * g;
+                }
+            } else {
+                self.measure(positions, false);
             }
             for k in 0..self.rest.len() {
                 let d = self.denom[k];
