@@ -52,14 +52,14 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 /// does not reach zero everywhere, and the note says where.
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
     (("default", "fist"), 172),   // measured 164
-    (("default", "pinch"), 145),  // measured 139
-    (("default", "ok"), 139),     // measured 133
-    (("default", "victory"), 78), // measured 72
-    (("default", "ball"), 85),    // measured 79
-    (("webxr", "fist"), 36),      // measured 32
+    (("default", "pinch"), 152),  // measured 145
+    (("default", "ok"), 130),     // measured 124
+    (("default", "victory"), 77), // measured 71
+    (("default", "ball"), 87),    // measured 81
+    (("webxr", "fist"), 34),      // measured 30
     (("webxr", "pinch"), 9),      // measured 9
     (("webxr", "ok"), 3),         // measured 2
-    (("webxr", "victory"), 30),   // measured 27
+    (("webxr", "victory"), 31),   // measured 28
     (("webxr", "ball"), 2),       // measured 1
 ];
 

@@ -17,7 +17,7 @@ use crate::hand::model::mesh::{compute_normals, Mesh, WeldMap};
 use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, JOINT_COUNT};
 use crate::hand::stages::binding::{self, Bindings};
 use crate::hand::stages::collide::{Collisions, Response, Settings};
-use crate::hand::stages::flesh::Flesh;
+use crate::hand::stages::flesh::{Flesh, BULGE_SOFT};
 use crate::hand::stages::fold::Folding;
 use crate::hand::stages::palm::Palm;
 use crate::hand::stages::sweep::Sweep;
@@ -259,12 +259,15 @@ impl Pipeline {
         if self.options.keep_volume {
             self.flesh.apply(posed, &mut self.deformed);
             // The bulges stay on their side of the joints and out of the
-            // contacts: one more pass of each (the contacts found above).
+            // contacts: one more pass of each (the contacts found above),
+            // the response's with a narrow soft zone, so that it moves the
+            // skin that crossed and not the bulge beside it.
             if self.options.fold_at_joints {
                 self.folding.apply(posed, &mut self.deformed);
             }
             if self.options.resolve_collisions {
-                self.response.apply(&self.collisions, &mut self.deformed);
+                self.response
+                    .apply_within(&self.collisions, &mut self.deformed, BULGE_SOFT);
             }
         }
     }

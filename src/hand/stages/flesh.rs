@@ -32,7 +32,9 @@
 //! vectors around the vertex). Skin that folding or the response moved is
 //! where the flesh is pressed: it stays put (its share fades out over
 //! [`PRESSED`] of push), so the volume comes back as a bulge beside the
-//! crease or the contact patch. [`STEPS`] Newton steps (the gradient taken
+//! crease or the contact patch. The pipeline then runs folding and the
+//! response once more, the response with a narrow soft zone
+//! ([`BULGE_SOFT`]). [`STEPS`] Newton steps (the gradient taken
 //! at the first) bring every piece within a percent of its rest volume.
 
 use glam::{Vec3, Vec3A};
@@ -46,6 +48,12 @@ use crate::hand::stages::sweep::{Sweep, SweepPoint};
 /// Push (by folding or the response) at which a vertex no longer takes a
 /// share of its piece's correction, metres.
 pub const PRESSED: f32 = 0.0008;
+
+/// The soft zone (metres) of the collision response when it runs again
+/// after this stage: narrower than its first pass's
+/// ([`crate::hand::stages::fold::SOFT`]), so it moves the skin that crossed
+/// into a contact and not the bulge beside it.
+pub const BULGE_SOFT: f32 = 0.0005;
 
 /// The largest correction of one piece in one step, metres along the
 /// radial direction.

@@ -64,11 +64,18 @@ pub fn soft_floor(p: f32, soft: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn soft_push(height: f32) -> f32 {
+    soft_push_within(height, SOFT)
+}
+
+/// [`soft_push`] with a soft zone of `soft` metres.
+#[inline]
+#[must_use]
+pub fn soft_push_within(height: f32, soft: f32) -> f32 {
     let pen = GAP - height;
-    if pen <= -SOFT {
+    if pen <= -soft {
         0.0
     } else {
-        pen - soft_floor(pen, SOFT)
+        pen - soft_floor(pen, soft)
     }
 }
 

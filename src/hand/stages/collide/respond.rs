@@ -8,7 +8,7 @@
 use glam::Vec3;
 
 use super::{Collisions, MARGIN};
-use crate::hand::stages::fold::{soft_push, SOFT};
+use crate::hand::stages::fold::{soft_push, soft_push_within, SOFT};
 use crate::hand::stages::smoothstep;
 
 /// Number of parts the response tracks (five digits and the palm).
@@ -98,6 +98,12 @@ impl Response {
     /// Pushes skin out of the overlaps [`Collisions::detect`] gathered,
     /// then out of `collisions`' objects. Allocates nothing.
     pub fn apply(&mut self, collisions: &Collisions, positions: &mut [Vec3]) {
+        self.apply_within(collisions, positions, SOFT);
+    }
+
+    /// [`Response::apply`] with a soft zone of `soft` metres before each
+    /// separating plane.
+    pub fn apply_within(&mut self, collisions: &Collisions, positions: &mut [Vec3], soft: f32) {
         let mut moved = 0;
         // How far a push fades with distance from its contact is judged
         // where the skin was before any push: judged after earlier pushes,
@@ -132,7 +138,7 @@ impl Response {
                 // reason (the plane stands for a small disc or sphere, or the
                 // primitives only near each other), and pushing it all the
                 // way would flatten the part.
-                let limit = (a.reach - MARGIN).max(0.0) + SOFT;
+                let limit = (a.reach - MARGIN).max(0.0) + soft;
                 active[count] = (n, n.dot(point), point, limit, strength);
                 count += 1;
             }
@@ -157,7 +163,7 @@ impl Response {
                 for &(n, d0, point, limit, strength) in &active[..count] {
                     // The primitive's skin belongs on the side `n` points
                     // away from: its height there is `n·point − n·p`.
-                    let push = soft_push(d0 - n.dot(*p)).min(limit);
+                    let push = soft_push_within(d0 - n.dot(*p), soft).min(limit);
                     if push <= 0.0 {
                         continue;
                     }
