@@ -47,8 +47,8 @@ fn the_rest_pose_is_left_as_it_is() {
 }
 
 /// Alone (folding and the response off), the stage brings every phalanx
-/// and the palm within a percent of its rest volume, where the sweeps lose
-/// up to a tenth.
+/// and the palm within 0.2% of its rest volume, where the sweeps lose up
+/// to a tenth.
 #[test]
 fn alone_it_gives_every_piece_its_volume_back() {
     for (name, mut h) in both() {

@@ -25,17 +25,19 @@
 //! of unity along the digit, so the correction is continuous.
 //!
 //! **Restoring.** Each update, the pieces' volumes are measured and the
-//! deficit (or surplus) of each is spread over its vertices along the
-//! sweep's radial direction (out from the axis, in the cross-sectional
-//! plane; out of the tip beyond it), in proportion to how much each one's
-//! move changes the volume (the volume's gradient, a third of the area
-//! vectors around the vertex). Skin that folding or the response moved is
-//! where the flesh is pressed: it stays put (its share fades out over
-//! [`PRESSED`] of push), so the volume comes back as a bulge beside the
-//! crease or the contact patch. The pipeline then runs folding and the
-//! response once more, the response with a narrow soft zone
-//! ([`BULGE_SOFT`]). [`STEPS`] Newton steps (the gradient taken
-//! at the first) bring every piece within a percent of its rest volume.
+//! deficit (or surplus) of each is given back along the sweep's radial
+//! directions (out from the axis, in the cross-sectional plane; out of the
+//! tip beyond it). Piece `j` moves its vertices by `s_j` times their share
+//! of it; the volume's gradient at each vertex (a third of the area vectors
+//! around it) says how much that changes each piece's volume, a small
+//! linear system (as many unknowns as pieces) solved by LU for the `s`
+//! that gives every piece its rest volume. Skin that folding or the
+//! response moved is where the flesh is pressed: it stays put (its share
+//! fades out over [`PRESSED`] of push), so the volume comes back as a bulge
+//! beside the crease or the contact patch. [`STEPS`] Newton steps (the
+//! system built at the first) bring every piece within a tenth of a percent
+//! of its rest volume. The pipeline then runs folding and the response once
+//! more, the response with a narrow soft zone ([`BULGE_SOFT`]).
 
 use glam::{Vec3, Vec3A};
 
@@ -60,7 +62,7 @@ pub const BULGE_SOFT: f32 = 0.0005;
 const MAX_STEP: f32 = 0.002;
 
 /// Newton steps per update.
-pub const STEPS: usize = 3;
+pub const STEPS: usize = 2;
 
 /// A boundary edge of a piece, closed by a fan to its loop's centroid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,14 +76,17 @@ struct Cap {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Share {
     vertex: u32,
+    /// The piece whose volume the vertex's triangles make.
+    own: u32,
     a: u32,
     b: u32,
     wa: f32,
     wb: f32,
-    /// Its sweep and where on it, with its offset in the sweep frame.
+    /// Its sweep and where on it, with the unit direction of its offset in
+    /// the sweep frame.
     sweep: u8,
     at: SweepPoint,
-    local: Vec3,
+    radial: Vec3A,
 }
 
 /// The pieces of a hand and the scratch one update uses.
@@ -101,7 +106,10 @@ pub struct Flesh {
     // Scratch.
     centroid: Vec<Vec3A>,
     volume: Vec<f32>,
-    denom: Vec<f32>,
+    /// The linear model's matrix, factored (pieces × pieces), and its row
+    /// swaps.
+    lu: Vec<f32>,
+    pivot: Vec<usize>,
     scale: Vec<f32>,
     before: Vec<Vec3>,
     grad: Vec<Vec3A>,
@@ -179,13 +187,14 @@ impl Flesh {
             };
             shares.push(Share {
                 vertex: v as u32,
+                own: piece_of(v),
                 a: a as u32,
                 b: bb as u32,
                 wa: 1.0 - wb,
                 wb,
                 sweep: k as u8,
                 at: b.at,
-                local: b.local,
+                radial: Vec3A::from(b.local).normalize_or_zero(),
             });
         }
         let mut by_piece: Vec<Vec<[u32; 3]>> = vec![Vec::new(); pieces];
@@ -224,7 +233,8 @@ impl Flesh {
             loops,
             shares,
             volume: vec![0.0; pieces],
-            denom: vec![0.0; pieces],
+            lu: vec![0.0; pieces * pieces],
+            pivot: vec![0; pieces],
             scale: vec![0.0; pieces],
             before: vec![Vec3::ZERO; n],
             grad: vec![Vec3A::ZERO; n],
@@ -302,36 +312,41 @@ impl Flesh {
 
     /// Gives each piece its rest volume back (see the module docs).
     /// Allocates nothing.
+    #[inline(never)]
     pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
         let sweeps = &posed.sweeps;
         for sh in &self.shares {
             let v = sh.vertex as usize;
-            let (m, _) = sweeps[sh.sweep as usize].table.frame(sh.at);
-            self.dir[v] = Vec3A::from(m * sh.local).normalize_or_zero();
-            let pushed = (positions[v] - self.before[v]).length();
-            self.free[v] = 1.0 - smoothstep(pushed / PRESSED);
+            self.dir[v] = sweeps[sh.sweep as usize].table.direction(sh.at, sh.radial);
+            // Eased by the squared push: no square root per vertex.
+            let pushed = (positions[v] - self.before[v]).length_squared();
+            self.free[v] = 1.0 - smoothstep(pushed / (PRESSED * PRESSED));
         }
+        let m = self.rest.len();
         for step in 0..STEPS {
-            // The gradient changes little over the steps: it is taken once.
             if step == 0 {
+                // The linear model: a move `s_j` of piece j's shares
+                // changes piece k's volume by `M_kj s_j`. The gradient
+                // changes little over the steps: the model is built once.
                 self.measure(positions, true);
-                self.denom.iter_mut().for_each(|d| *d = 0.0);
+                self.lu.iter_mut().for_each(|x| *x = 0.0);
                 for sh in &self.shares {
                     let v = sh.vertex as usize;
                     let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
-                    self.denom[sh.a as usize] += sh.wa * g;
-                    self.denom[sh.b as usize] += sh.wb * g;
+                    let row = sh.own as usize * m;
+                    self.lu[row + sh.a as usize] += sh.wa * g;
+                    self.lu[row + sh.b as usize] += sh.wb * g;
                 }
+                factor(&mut self.lu, &mut self.pivot, m);
             } else {
                 self.measure(positions, false);
             }
-            for k in 0..self.rest.len() {
-                let d = self.denom[k];
-                self.scale[k] = if d > 1e-12 {
-                    ((self.rest[k] - self.volume[k]) / d).clamp(-MAX_STEP, MAX_STEP)
-                } else {
-                    0.0
-                };
+            for k in 0..m {
+                self.scale[k] = self.rest[k] - self.volume[k];
+            }
+            solve(&self.lu, &self.pivot, &mut self.scale);
+            for x in &mut self.scale {
+                *x = x.clamp(-MAX_STEP, MAX_STEP);
             }
             for sh in &self.shares {
                 let v = sh.vertex as usize;
@@ -340,5 +355,63 @@ impl Flesh {
                 positions[v] += Vec3::from(self.dir[v] * step);
             }
         }
+    }
+}
+
+/// LU-factors the `m × m` matrix `a` (row-major) in place, with partial
+/// pivoting (the row swaps into `pivot`). A piece with no free skin of its
+/// own has a zero row: its equation becomes `s_k = 0`.
+fn factor(a: &mut [f32], pivot: &mut [usize], m: usize) {
+    let scale = (0..m).map(|k| a[k * m + k].abs()).fold(0.0f32, f32::max);
+    for k in 0..m {
+        if a[k * m + k].abs() <= 1e-6 * scale {
+            a[k * m..(k + 1) * m].iter_mut().for_each(|x| *x = 0.0);
+            a[k * m + k] = 1.0;
+        }
+    }
+    for k in 0..m {
+        let p = (k..m)
+            .max_by(|&i, &j| a[i * m + k].abs().total_cmp(&a[j * m + k].abs()))
+            .unwrap_or(k);
+        pivot[k] = p;
+        if p != k {
+            for c in 0..m {
+                a.swap(k * m + c, p * m + c);
+            }
+        }
+        let d = a[k * m + k];
+        if d.abs() < 1e-30 {
+            continue;
+        }
+        for i in k + 1..m {
+            let f = a[i * m + k] / d;
+            a[i * m + k] = f;
+            for c in k + 1..m {
+                a[i * m + c] -= f * a[k * m + c];
+            }
+        }
+    }
+}
+
+/// Solves `A x = b` in place (`b` becomes `x`) with [`factor`]'s result.
+fn solve(lu: &[f32], pivot: &[usize], b: &mut [f32]) {
+    let m = b.len();
+    for (k, &p) in pivot.iter().enumerate() {
+        b.swap(k, p);
+    }
+    for i in 0..m {
+        let mut x = b[i];
+        for c in 0..i {
+            x -= lu[i * m + c] * b[c];
+        }
+        b[i] = x;
+    }
+    for i in (0..m).rev() {
+        let mut x = b[i];
+        for c in i + 1..m {
+            x -= lu[i * m + c] * b[c];
+        }
+        let d = lu[i * m + i];
+        b[i] = if d.abs() < 1e-30 { 0.0 } else { x / d };
     }
 }

@@ -92,6 +92,14 @@ impl SweepTable {
         let (r, t, dr, dt) = &self.simd[at.sample as usize];
         *r * local + *t + (*dr * local + *dt) * at.frac
     }
+
+    /// A sweep-frame direction `local` at `at`, in world space (the
+    /// rotation of Eq. (1) alone).
+    #[inline]
+    pub(crate) fn direction(&self, at: SweepPoint, local: Vec3A) -> Vec3A {
+        let (r, _, dr, _) = &self.simd[at.sample as usize];
+        *r * local + (*dr * local) * at.frac
+    }
 }
 
 /// A place along a sweep, as the tables hold it: the sample interval that
