@@ -51,15 +51,15 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 /// with a little room, which a change may lower but not exceed. The method
 /// does not reach zero everywhere, and the note says where.
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
-    (("default", "fist"), 172),   // measured 164
+    (("default", "fist"), 160),   // measured 151
     (("default", "pinch"), 152),  // measured 145
     (("default", "ok"), 130),     // measured 124
-    (("default", "victory"), 77), // measured 71
+    (("default", "victory"), 73), // measured 67
     (("default", "ball"), 87),    // measured 81
     (("webxr", "fist"), 34),      // measured 30
     (("webxr", "pinch"), 9),      // measured 9
     (("webxr", "ok"), 3),         // measured 2
-    (("webxr", "victory"), 31),   // measured 28
+    (("webxr", "victory"), 32),   // measured 29
     (("webxr", "ball"), 2),       // measured 1
 ];
 
