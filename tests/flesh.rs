@@ -114,3 +114,71 @@ fn with_every_stage_it_keeps_more_flesh() {
         worst[0]
     );
 }
+
+/// The largest step any vertex takes over `steps` frames from `from` to
+/// `to`.
+fn largest_step(
+    h: &mut Hand,
+    from: &sweephand::hand::model::dof::Pose,
+    to: &sweephand::hand::model::dof::Pose,
+    steps: usize,
+) -> f32 {
+    let mut last: Option<Vec<f32>> = None;
+    let mut most = 0.0f32;
+    for k in 0..=steps {
+        let s = k as f32 / steps as f32;
+        let mut p = *from;
+        for (x, (a, b)) in p.iter_mut().zip(from.iter().zip(to)) {
+            *x = a + (b - a) * s;
+        }
+        h.set_angles(&p).unwrap();
+        h.update();
+        let now = h.positions().to_vec();
+        if let Some(prev) = &last {
+            most = most.max(largest_move(prev, &now));
+        }
+        last = Some(now);
+    }
+    most
+}
+
+/// No popping: over 120 frames from flat to the fist and from flat to
+/// holding a ball, no vertex steps more than 1.25 times the largest step of
+/// the same animation with folding, the response and the flesh off.
+#[test]
+fn animations_do_not_pop() {
+    let off = Options {
+        fold_at_joints: false,
+        resolve_collisions: false,
+        keep_volume: false,
+        ..Options::default()
+    };
+    for (name, mut h) in both().into_iter().take(2) {
+        let flat = h.preset("flat").unwrap();
+        let fist = h.preset("fist").unwrap();
+        let id = hands::hold_ball(&mut h);
+        let grasp = *h.angles();
+        for (label, to, ball) in [("grasp", grasp, true), ("fist", fist, false)] {
+            if !ball {
+                h.remove_object(id).unwrap();
+            }
+            let mut most = [0.0f32; 2];
+            for (i, o) in [Options::default(), off].into_iter().enumerate() {
+                h.set_options(o);
+                most[i] = largest_step(&mut h, &flat, &to, 120);
+            }
+            h.set_options(Options::default());
+            println!(
+                "{name} {label}: largest step {:.2} mm, {:.2} mm without",
+                most[0] * 1e3,
+                most[1] * 1e3
+            );
+            assert!(
+                most[0] <= 1.25 * most[1],
+                "{name} {label}: a step of {} m against {} m without folding, the response and the flesh",
+                most[0],
+                most[1]
+            );
+        }
+    }
+}
