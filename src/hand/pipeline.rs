@@ -112,8 +112,8 @@ pub struct Options {
     /// Push skin out of contacts and objects (default on;
     /// [`crate::hand::stages::collide`]). Off, contacts are still reported.
     pub resolve_collisions: bool,
-    /// Give every slice of the hand its rest volume back after folding and
-    /// the response, as a bulge beside creases and contacts (default on;
+    /// Give every phalanx and the palm their rest volume back after folding
+    /// and the response, as a bulge beside creases and contacts (default on;
     /// [`crate::hand::stages::flesh`]).
     pub keep_volume: bool,
 }

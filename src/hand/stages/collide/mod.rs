@@ -33,7 +33,10 @@
 //! surface, vertex by vertex. Every step is continuous in the pose: a
 //! contact fades in over [`MARGIN`] before the spheres touch, and pairs at
 //! the edge of what is tested (culled by angles, beside a plane's disc) ease
-//! in, so an animated pose does not snap.
+//! in, so an animated pose does not snap. With the flesh stage on, the
+//! pipeline runs the response once more after it, with the narrower soft
+//! zone [`crate::hand::stages::flesh::BULGE_SOFT`], so the bulges stay out
+//! of the contacts.
 //!
 //! Files: [`part`] (what touches), [`settings`] (sampling), `build`
 //! (primitives at rest), [`objects`], `detect`, [`respond`] and `query`

@@ -98,11 +98,12 @@ impl Response {
     /// Pushes skin out of the overlaps [`Collisions::detect`] gathered,
     /// then out of `collisions`' objects. Allocates nothing.
     pub fn apply(&mut self, collisions: &Collisions, positions: &mut [Vec3]) {
+        self.moved = 0;
         self.apply_within(collisions, positions, SOFT);
     }
 
-    /// [`Response::apply`] with a soft zone of `soft` metres before each
-    /// separating plane.
+    /// [`Response::apply`] once more, with a soft zone of `soft` metres
+    /// before each separating plane; [`Response::moved`] counts both.
     pub fn apply_within(&mut self, collisions: &Collisions, positions: &mut [Vec3], soft: f32) {
         let mut moved = 0;
         // How far a push fades with distance from its contact is judged
@@ -176,7 +177,7 @@ impl Response {
                 }
             }
         }
-        self.moved = moved + Response::push_out_of_objects(collisions, positions);
+        self.moved += moved + Response::push_out_of_objects(collisions, positions);
     }
 
     /// Pushes skin inside `collisions`' objects out to their surfaces (they
