@@ -11,7 +11,7 @@
 //!   Joints).
 //! - [`collide`]: collision primitives, contacts, objects and the response
 //!   (§Collision among Fingers, Thumb and Palm).
-//! - [`flesh`]: every slice of the hand keeps its rest volume (not in the
+//! - [`flesh`]: every phalanx and the palm keep their rest volume (not in the
 //!   paper).
 
 pub mod binding;
