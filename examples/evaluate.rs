@@ -60,9 +60,9 @@ fn main() {
                 m.name()
             );
             for (pi, p) in presets.iter().enumerate() {
-                let ball = pose(&mut h, p);
+                let ball = hands::pose(&mut h, p);
                 h.update();
-                let sink = sink_mm(&h);
+                let sink = hands::sink_mm(&h);
                 let ratios = regions.ratios(h.deformed());
                 let pairs = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len();
                 let st = edge_stretch(&rest, h.deformed(), h.indices());
@@ -116,7 +116,7 @@ fn main() {
         // The sweeps stage by stage: what each one gains or loses.
         out.push_str("],\"stages\":[");
         h.set_method(Method::Sweep);
-        for (si, (stage, options)) in stages().into_iter().enumerate() {
+        for (si, (stage, options)) in hands::pipeline_stages().into_iter().enumerate() {
             h.set_options(options);
             let _ = write!(
                 out,
@@ -124,7 +124,7 @@ fn main() {
                 if si > 0 { "," } else { "" }
             );
             for (pi, p) in presets.iter().enumerate() {
-                let ball = pose(&mut h, p);
+                let ball = hands::pose(&mut h, p);
                 h.update();
                 let ratios = regions.ratios(h.deformed());
                 let pairs = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len();
@@ -134,7 +134,7 @@ fn main() {
                     "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"sinkMm\":{:.2},\"pairs\":{pairs}}}",
                     if pi > 0 { "," } else { "" },
                     list.join(","),
-                    sink_mm(&h)
+                    hands::sink_mm(&h)
                 );
                 if let Some(id) = ball {
                     h.remove_object(id).expect("the ball");
@@ -147,59 +147,4 @@ fn main() {
     }
     out.push_str("]}");
     println!("{out}");
-}
-
-/// Poses the hand: a preset, or `grasp` (a ball grasped; its id returned).
-fn pose(h: &mut Hand, p: &str) -> Option<u32> {
-    if p == "grasp" {
-        Some(hands::hold_ball(h))
-    } else {
-        h.set_preset(p).expect("preset");
-        None
-    }
-}
-
-/// How deep the skin sinks into the objects, mm.
-fn sink_mm(h: &Hand) -> f32 {
-    h.objects()
-        .iter()
-        .flat_map(|o| h.deformed().iter().map(|&p| -o.shape.distance(p).0))
-        .fold(0.0f32, f32::max)
-        * 1e3
-}
-
-/// The pipeline's stages added one at a time.
-fn stages() -> [(&'static str, Options); 5] {
-    let none = Options {
-        palm_surface: false,
-        fold_at_joints: false,
-        resolve_collisions: false,
-        keep_volume: false,
-    };
-    [
-        ("sweeps only", none),
-        (
-            "+ palm surface",
-            Options {
-                palm_surface: true,
-                ..none
-            },
-        ),
-        (
-            "+ folding",
-            Options {
-                palm_surface: true,
-                fold_at_joints: true,
-                ..none
-            },
-        ),
-        (
-            "+ response",
-            Options {
-                keep_volume: false,
-                ..Options::default()
-            },
-        ),
-        ("+ flesh (every feature)", Options::default()),
-    ]
 }

@@ -1,5 +1,6 @@
 //! What each stage of the pipeline gains or loses, pose by pose: for the
-//! default hand and the WebXR hand, at every preset and holding a ball,
+//! default hand and the WebXR hand, at every preset and holding a ball
+//! (the 35 mm ball of `docs/quality.md`),
 //! the intersecting triangle pairs, the worst digit segment's volume ratio,
 //! the whole hand's, how deep the skin sinks into the ball, and the time of
 //! one update — for the sweeps alone, + palm surface, + folding,
@@ -21,77 +22,32 @@ use sweephand::quality::{intersect, Regions};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let which: Vec<&str> = ["default", "webxr"]
-        .into_iter()
-        .filter(|h| {
-            args.is_empty()
-                || args.iter().any(|a| a == h)
-                || !args.iter().any(|a| a == "default" || a == "webxr")
-        })
-        .collect();
-    let mut poses: Vec<String> = Hand::preset_names()[1..]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    poses.push("grasp".into());
-    let picked: Vec<&String> = poses.iter().filter(|p| args.contains(p)).collect();
-    let poses: Vec<String> = if picked.is_empty() {
-        poses.clone()
-    } else {
-        picked.into_iter().cloned().collect()
+    let picked = |all: &[&str]| -> Vec<String> {
+        let some: Vec<String> = all
+            .iter()
+            .filter(|x| args.iter().any(|a| a == *x))
+            .map(|x| x.to_string())
+            .collect();
+        if some.is_empty() {
+            all.iter().map(|x| x.to_string()).collect()
+        } else {
+            some
+        }
     };
-    let stages = [
-        (
-            "sweeps",
-            Options {
-                palm_surface: false,
-                fold_at_joints: false,
-                resolve_collisions: false,
-                keep_volume: false,
-            },
-        ),
-        (
-            "+palm",
-            Options {
-                palm_surface: true,
-                fold_at_joints: false,
-                resolve_collisions: false,
-                keep_volume: false,
-            },
-        ),
-        (
-            "+fold",
-            Options {
-                palm_surface: true,
-                fold_at_joints: true,
-                resolve_collisions: false,
-                keep_volume: false,
-            },
-        ),
-        (
-            "+response",
-            Options {
-                keep_volume: false,
-                ..Options::default()
-            },
-        ),
-        ("+flesh", Options::default()),
-    ];
-    for name in which {
+    let which = picked(&["default", "webxr"]);
+    let mut all: Vec<&str> = Hand::preset_names()[1..].to_vec();
+    all.push("grasp");
+    let poses = picked(&all);
+    for name in &which {
         let mut h = hands::load(name);
         let regions = Regions::new(&h);
         let canon = intersect::weld(&h.rest_mesh().positions);
         let nseg = regions.regions.len() - 2;
         for pose in &poses {
-            let ball = if pose == "grasp" {
-                Some(hands::hold_ball_radius(&mut h, 0.028))
-            } else {
-                h.set_preset(pose).unwrap();
-                None
-            };
-            for (label, opt, method) in stages
-                .iter()
-                .map(|(l, o)| (*l, *o, Method::Sweep))
+            let ball = hands::pose(&mut h, pose);
+            for (label, opt, method) in hands::pipeline_stages()
+                .into_iter()
+                .map(|(l, o)| (l, o, Method::Sweep))
                 .chain([("dqs", Options::default(), Method::Dqs)])
             {
                 h.set_method(method);
@@ -122,22 +78,12 @@ fn main() {
                     }
                     println!("    {by:?}");
                 }
-                let sink = h
-                    .objects()
-                    .iter()
-                    .map(|o| {
-                        h.deformed()
-                            .iter()
-                            .map(|&p| -o.shape.distance(p).0)
-                            .fold(0.0f32, f32::max)
-                    })
-                    .fold(0.0f32, f32::max);
                 println!(
-                    "{name:8} {pose:10} {label:10} pairs {pairs:4}  worst {:10} {w:.3}  palm {:.3}  hand {:.3}  sink {:5.2} mm  {ms:.3} ms",
+                    "{name:8} {pose:10} {label:24} pairs {pairs:4}  worst {:10} {w:.3}  palm {:.3}  hand {:.3}  sink {:5.2} mm  {ms:.3} ms",
                     regions.regions[wi].name,
                     r[nseg],
                     r[nseg + 1],
-                    sink * 1e3
+                    hands::sink_mm(&h)
                 );
             }
             h.set_method(Method::Sweep);

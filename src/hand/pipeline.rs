@@ -138,7 +138,7 @@ pub struct Pipeline {
     pub(crate) folding: Folding,
     pub(crate) collisions: Collisions,
     response: Response,
-    pub(crate) flesh: Flesh,
+    flesh: Flesh,
     pub(crate) skinning: Skinning,
     weld: WeldMap,
     pub(crate) options: Options,

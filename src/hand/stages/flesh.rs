@@ -246,23 +246,6 @@ impl Flesh {
         out
     }
 
-    /// Number of pieces (the phalanges and the palm).
-    #[must_use]
-    pub fn piece_count(&self) -> usize {
-        self.rest.len()
-    }
-
-    /// Each piece's volume for these positions, over its rest volume.
-    #[must_use]
-    pub fn ratios(&mut self, positions: &[Vec3]) -> Vec<f32> {
-        self.measure(positions, false);
-        self.volume
-            .iter()
-            .zip(&self.rest)
-            .map(|(v, r)| v / r)
-            .collect()
-    }
-
     /// Remembers the skin before folding and the response, to tell later
     /// which skin they pressed.
     pub fn mark(&mut self, positions: &[Vec3]) {

@@ -183,7 +183,7 @@ impl Response {
     /// Pushes skin inside `collisions`' objects out to their surfaces (they
     /// are rigid), softly. Returns how many vertices moved. Allocates
     /// nothing.
-    pub fn push_out_of_objects(collisions: &Collisions, positions: &mut [Vec3]) -> u32 {
+    fn push_out_of_objects(collisions: &Collisions, positions: &mut [Vec3]) -> u32 {
         let mut moved = 0;
         for obj in &collisions.objects {
             for p in positions.iter_mut() {
