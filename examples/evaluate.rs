@@ -13,6 +13,7 @@ mod hands;
 use sweephand::hand::baseline::skinning::Method;
 use sweephand::hand::pipeline::Options;
 use sweephand::hand::Hand;
+use sweephand::quality::contact::ContactGauge;
 use sweephand::quality::{edge_stretch, intersect, twist_tests, PalmFlesh, Regions, TwistGauge};
 
 fn main() {
@@ -35,6 +36,7 @@ fn main() {
         let mut h = hands::load(name);
         let regions = Regions::new(&h);
         let flesh = PalmFlesh::new(&h);
+        let gauge = ContactGauge::new(&regions);
         let rest = h.rest_mesh().positions.clone();
         let canon = intersect::weld(&rest);
         let names: Vec<String> = regions
@@ -68,9 +70,10 @@ fn main() {
                 let st = edge_stretch(&rest, h.deformed(), h.indices());
                 let crush = flesh.crush(h.deformed(), h.bone_frames());
                 let list: Vec<String> = ratios.iter().map(|r| format!("{r:.4}")).collect();
+                let contact = contact_json(&gauge, &h);
                 let _ = write!(
                     out,
-                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"crushMm\":{:.2},\"sinkMm\":{sink:.2},\"pairs\":{pairs},\"stretch\":{:.3},\"stretchP99\":{:.3},\"shrink\":{:.3}}}",
+                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"crushMm\":{:.2},\"sinkMm\":{sink:.2},\"pairs\":{pairs},\"stretch\":{:.3},\"stretchP99\":{:.3},\"shrink\":{:.3},{contact}}}",
                     if pi > 0 { "," } else { "" },
                     list.join(","),
                     crush * 1e3,
@@ -131,10 +134,11 @@ fn main() {
                 let list: Vec<String> = ratios.iter().map(|r| format!("{r:.4}")).collect();
                 let _ = write!(
                     out,
-                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"sinkMm\":{:.2},\"pairs\":{pairs}}}",
+                    "{}{{\"pose\":\"{p}\",\"volume\":[{}],\"sinkMm\":{:.2},\"pairs\":{pairs},{}}}",
                     if pi > 0 { "," } else { "" },
                     list.join(","),
-                    hands::sink_mm(&h)
+                    hands::sink_mm(&h),
+                    contact_json(&gauge, &h)
                 );
                 if let Some(id) = ball {
                     h.remove_object(id).expect("the ball");
@@ -147,4 +151,29 @@ fn main() {
     }
     out.push_str("]}");
     println!("{out}");
+}
+
+/// `"padGapMm"`: the signed gap between the thumb's and the index's distal
+/// pads (the nearer of the two ways; negative: overlap), and
+/// `"objectGapsMm"`: each digit's signed gap to the first held object
+/// (empty without one).
+fn contact_json(gauge: &ContactGauge, h: &Hand) -> String {
+    let p = h.deformed();
+    let pad = [("thumb.P2", "index.P3"), ("index.P3", "thumb.P2")]
+        .iter()
+        .filter_map(|(a, b)| gauge.pad_gap(p, a, b))
+        .fold(f32::INFINITY, f32::min);
+    let objects = h
+        .objects()
+        .first()
+        .map(|o| {
+            gauge
+                .object_gaps(p, &o.shape)
+                .iter()
+                .map(|g| format!("{:.2}", g * 1e3))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .unwrap_or_default();
+    format!("\"padGapMm\":{:.2},\"objectGapsMm\":[{objects}]", pad * 1e3)
 }

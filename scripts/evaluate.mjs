@@ -18,7 +18,7 @@ const DOCS = join(ROOT, 'docs');
 const SHOTS = join(DOCS, 'quality');
 const METHOD_NAMES = { sweep: 'sweeps (paper)', lbs: 'LBS', dqs: 'DQS' };
 const HAND_NAMES = { default: 'default hand', webxr: 'WebXR generic hand' };
-const TARGET = { segLo: 0.97, segHi: 1.03, handLo: 0.98, handHi: 1.02, crushMm: 1, pairs: 0, twist: 0.95, sinkMm: 0.5 };
+const TARGET = { segLo: 0.97, segHi: 1.03, handLo: 0.98, handHi: 1.02, crushMm: 1, pairs: 0, twist: 0.95, sinkMm: 0.5, contactMm: 0.5 };
 
 function metrics() {
   console.log('[evaluate] cargo run --release --example evaluate');
@@ -97,6 +97,14 @@ async function renders(data) {
 const f2 = (x) => x.toFixed(2);
 const f3 = (x) => x.toFixed(3);
 
+// The contact gap where surfaces are meant to touch: the pads at pinch and
+// ok, each digit and the ball at the grasp.
+function contact(p) {
+  if (p.objectGapsMm?.length) return p.objectGapsMm.map(f2).join(' / ');
+  if (p.pose === 'pinch' || p.pose === 'ok') return f2(p.padGapMm);
+  return '–';
+}
+
 function segStats(hand, pose) {
   const segs = pose.volume.slice(0, hand.regions.indexOf('palm'));
   let lo = Infinity, hi = -Infinity, loName = '', hiName = '';
@@ -138,6 +146,11 @@ function report(data, files) {
     '  palmar skin just short of its MCP gets than at rest (thinnest of four).',
     '- **Pairs**: pairs of skin triangles that intersect (exact test).',
     '- **Sink**: how deep (mm) the skin lies inside a held object (grasp only).',
+    '- **Contact**: whether touching skin meets (`src/quality/contact.rs`), in mm,',
+    '  signed (negative: one skin inside the other). At pinch and ok, the gap',
+    '  between the thumb\'s and the index\'s distal pads; at the grasp, each',
+    '  digit\'s gap to the ball, thumb first. Target: within ±0.5 mm where the',
+    '  surfaces are meant to touch.',
     '- **Stretch**: largest edge length ratio posed / rest (99th percentile in',
     '  brackets); **shrink**: the smallest.',
     '- **Twist**: a phalanx turned about its own axis, 0° to 180°: the smallest',
@@ -150,7 +163,7 @@ function report(data, files) {
   );
   // Headline: the fist, and the worst over presets.
   push('## Headline', '', 'Worst over the poses (flat, relaxed, fist, victory, point, ok, pinch, thumbs-up, grasp); twist at 180°.', '');
-  push('| hand | method | segment volume | palm | hand | crush (mm) | sink (mm) | pairs (fist) | pairs (max) | twist thumb | twist index |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+  push('| hand | method | segment volume | palm | hand | crush (mm) | sink (mm) | digits on the ball | pinch pads (mm) | pairs (fist) | pairs (max) | twist thumb | twist index |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
   for (const hand of data.hands) {
     for (const m of hand.methods) {
       let lo = Infinity, hi = -Infinity, palmLo = Infinity, wholeLo = Infinity, wholeHi = -Infinity, crush = 0, pairs = 0, sink = 0;
@@ -166,25 +179,28 @@ function report(data, files) {
         pairs = Math.max(pairs, p.pairs);
       }
       const fist = m.poses.find((p) => p.pose === 'fist');
+      const grasp = m.poses.find((p) => p.pose === 'grasp');
+      const onBall = grasp ? `${grasp.objectGapsMm.filter((g) => Math.abs(g) <= TARGET.contactMm).length} of 5` : '–';
+      const pinch = m.poses.find((p) => p.pose === 'pinch');
       const tw = m.twist.map((t) => t.radius[t.radius.length - 1]);
-      push(`| ${HAND_NAMES[hand.name]} | ${METHOD_NAMES[m.method]} | ${f2(lo)}–${f2(hi)} | ${f2(palmLo)} | ${f2(wholeLo)}–${f2(wholeHi)} | ${f2(crush)} | ${f2(sink)} | ${fist?.pairs ?? '–'} | ${pairs} | ${f2(tw[0])} | ${f2(tw[1])} |`);
+      push(`| ${HAND_NAMES[hand.name]} | ${METHOD_NAMES[m.method]} | ${f2(lo)}–${f2(hi)} | ${f2(palmLo)} | ${f2(wholeLo)}–${f2(wholeHi)} | ${f2(crush)} | ${f2(sink)} | ${onBall} | ${pinch ? f2(pinch.padGapMm) : '–'} | ${fist?.pairs ?? '–'} | ${pairs} | ${f2(tw[0])} | ${f2(tw[1])} |`);
     }
   }
   push(
     '',
-    `Targets for *sweeps*: every segment within [${TARGET.segLo}, ${TARGET.segHi}], the whole hand within [${TARGET.handLo}, ${TARGET.handHi}], ${TARGET.pairs} intersecting pairs, crush under ${TARGET.crushMm} mm, skin at most ${TARGET.sinkMm} mm inside a held object, twist radius ≥ ${TARGET.twist}.`,
+    `Targets for *sweeps*: every segment within [${TARGET.segLo}, ${TARGET.segHi}], the whole hand within [${TARGET.handLo}, ${TARGET.handHi}], ${TARGET.pairs} intersecting pairs, crush under ${TARGET.crushMm} mm, skin at most ${TARGET.sinkMm} mm inside a held object, touching surfaces within ±${TARGET.contactMm} mm (*digits on the ball*: how many meet it that closely; *pinch pads*: the thumb–index gap), twist radius ≥ ${TARGET.twist}.`,
     '',
   );
   for (const hand of data.hands) {
     push(`## ${HAND_NAMES[hand.name]} (${hand.vertices.toLocaleString('en')} vertices)`, '');
     push(`Rest flesh under the MCPs: ${hand.palmFleshMm} mm. LBS/DQS weights: ${hand.weightsFromFile ? "the file's own" : 'derived from the sweep binding'}.`, '');
-    push('| pose | method | segments (min – max) | palm | hand | crush (mm) | sink (mm) | pairs | stretch | shrink |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+    push('| pose | method | segments (min – max) | palm | hand | crush (mm) | sink (mm) | contact (mm) | pairs | stretch | shrink |', '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
     const poses = hand.methods[0].poses.map((p) => p.pose);
     for (const pose of poses) {
       for (const m of hand.methods) {
         const p = m.poses.find((x) => x.pose === pose);
         const s = segStats(hand, p);
-        push(`| ${pose} | ${METHOD_NAMES[m.method]} | ${f3(s.lo)} (${s.loName}) – ${f3(s.hi)} (${s.hiName}) | ${f3(s.palm)} | ${f3(s.whole)} | ${f2(p.crushMm)} | ${f2(p.sinkMm)} | ${p.pairs} | ${f2(p.stretch)} (${f2(p.stretchP99)}) | ${f2(p.shrink)} |`);
+        push(`| ${pose} | ${METHOD_NAMES[m.method]} | ${f3(s.lo)} (${s.loName}) – ${f3(s.hi)} (${s.hiName}) | ${f3(s.palm)} | ${f3(s.whole)} | ${f2(p.crushMm)} | ${f2(p.sinkMm)} | ${contact(p)} | ${p.pairs} | ${f2(p.stretch)} (${f2(p.stretchP99)}) | ${f2(p.shrink)} |`);
       }
     }
     push('', '### Stage by stage (sweeps)', '', 'Each row adds one stage of the pipeline to the one above: what it gains or loses.', '');

@@ -55,7 +55,7 @@ const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
     (("default", "pinch"), 152),  // measured 145
     (("default", "ok"), 130),     // measured 124
     (("default", "victory"), 73), // measured 67
-    (("default", "ball"), 87),    // measured 81
+    (("default", "ball"), 105),   // measured 97 (the grasp closes on the skin)
     (("webxr", "fist"), 34),      // measured 30
     (("webxr", "pinch"), 9),      // measured 9
     (("webxr", "ok"), 3),         // measured 2
@@ -507,4 +507,54 @@ fn sampling_intervals_set_the_number_of_primitives() {
         Part::Digit(Digit::Thumb),
         Part::Digit(Digit::Index)
     ));
+}
+
+/// A grasped ball is held by the skin: the thumb's skin and that of at
+/// least three fingers meet it within half a millimetre (neither a gap nor
+/// sunk in), and a finger that does not rests on the thumb; on the left
+/// hand as on the right.
+#[test]
+fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
+    use sweephand::quality::{contact::ContactGauge, Regions};
+    let mut all = hands();
+    all.push((
+        "default left",
+        Hand::default_hand(Side::Left, 3000).unwrap(),
+    ));
+    for (name, mut h) in all {
+        let gauge = ContactGauge::new(&Regions::new(&h));
+        let id = hold_ball(&mut h);
+        h.update();
+        let shape = h.objects()[0].shape;
+        let gaps = gauge.object_gaps(h.deformed(), &shape);
+        println!(
+            "{name}: gaps to the ball (mm, thumb first) {:?}",
+            gaps.map(|g| g * 1e3)
+        );
+        let meets = |g: f32| g.abs() <= 0.0005;
+        assert!(
+            meets(gaps[0]),
+            "{name}: the thumb is {} mm off the ball",
+            gaps[0] * 1e3
+        );
+        let mut held = 0;
+        for (&d, &g) in Digit::FINGERS.iter().zip(&gaps[1..]) {
+            if meets(g) {
+                held += 1;
+                continue;
+            }
+            let on_thumb = h
+                .contacts()
+                .iter()
+                .any(|c| c.a == Part::Digit(Digit::Thumb) && c.b == Part::Digit(d));
+            assert!(
+                on_thumb,
+                "{name}: the {} is {} mm off the ball and off the thumb",
+                d.name(),
+                g * 1e3
+            );
+        }
+        assert!(held >= 3, "{name}: {held} fingers meet the ball");
+        h.remove_object(id).unwrap();
+    }
 }

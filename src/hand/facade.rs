@@ -426,11 +426,12 @@ impl Hand {
         self.pipeline.collisions.remove_object(id)
     }
 
-    /// Grasps an object: each finger's flexions grow together from straight,
-    /// and the thumb moves from open toward opposition, each stopping where
-    /// it first presses 1 mm into the object (a digit that never reaches it
-    /// ends fully closed); other angles are kept. Takes effect at the next
-    /// update.
+    /// Grasps an object: the thumb moves from open toward opposition, then
+    /// each finger's flexions grow together from straight, each stopping
+    /// where its skin (Eq. (1)) first presses half a millimetre into the
+    /// object, a finger also where it presses onto the thumb (a digit that
+    /// reaches neither ends fully closed); other angles are kept. Takes
+    /// effect at the next update.
     pub fn grasp(&mut self, id: u32) -> Result<(), HandError> {
         self.angles = self.fitter().grasp_pose(id, self.angles)?;
         Ok(())

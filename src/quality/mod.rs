@@ -19,6 +19,8 @@
 //!   metacarpal axis and the palmar skin just short of its MCP joint gets
 //!   than at rest (the thinnest over the four fingers; palm vertices within
 //!   10 mm of the metacarpal's line, 5 to 20 mm short of the MCP).
+//! - **Contact**: the signed gap between two regions of the skin (a pinch's
+//!   pads) and between each digit and a held object ([`contact`]).
 //! - **Self-intersections**: pairs of skin triangles that cross
 //!   ([`intersect`], exact).
 //! - **Edge stretch**: the largest and smallest ratio of an edge's length
@@ -29,6 +31,7 @@
 //!   joint) relative to rest: linear blend skinning collapses there (the
 //!   "candy wrapper").
 
+pub mod contact;
 pub mod intersect;
 
 use glam::{DVec3, Vec3};

@@ -6,7 +6,8 @@
 //! palm, the thumb of a fist until it presses onto the fingers, and for a
 //! pinch the thumb and index together until their tips press on each other.
 //! Each is a bisection on the scale, using the hand's own collision
-//! primitives. A fit poses its own copy of the skeleton ([`Posed`]) and
+//! primitives. A grasp closes each digit until its skin meets the object
+//! ([`GRASP_PRESS`]). A fit poses its own copy of the skeleton ([`Posed`]) and
 //! reads the hand's stages without changing them.
 
 use glam::Vec3;
@@ -20,6 +21,9 @@ use crate::hand::stages::palm::Palm;
 
 /// How far (metres) the primitives of a fitted contact overlap.
 pub const PRESS: f32 = 0.001;
+
+/// How far (metres) a grasping digit's skin presses into the object.
+pub const GRASP_PRESS: f32 = 0.0005;
 
 const STEPS: usize = 12;
 
@@ -293,19 +297,51 @@ impl<'a> Fitter<'a> {
         *base
     }
 
-    /// Closes every digit onto an object, as a hand grasps: each finger's
-    /// flexions grow together from straight to their limits, and the thumb
-    /// moves from open toward opposition, each stopping where it first
-    /// presses [`PRESS`] into the object. A digit that never reaches it
-    /// ends fully closed. Other angles are kept. Returns the pose.
+    /// Closes every digit onto an object, as a hand grasps: the thumb first
+    /// moves from open toward opposition, then each finger's flexions grow
+    /// together from straight to their limits, each stopping where its skin
+    /// (Eq. (1) alone; the response then puts it on the surface) first
+    /// presses [`GRASP_PRESS`] into the object, a finger also where it
+    /// presses [`PRESS`] onto the thumb. A digit that reaches neither ends
+    /// fully closed. Other angles are kept. Returns the pose.
     pub(crate) fn grasp_pose(&mut self, id: u32, base: Pose) -> Result<Pose, HandError> {
         let shape = self.stages.collisions.object(id)?.shape;
-        let depth = |h: &mut Fitter, pose: &Pose, d: Digit| {
+        // Each digit's skin from its MCP on: the vertices bound mainly to
+        // it there.
+        let bindings = &self.stages.bindings;
+        let skin_of: Vec<Vec<u32>> = Digit::ALL
+            .iter()
+            .map(|&d| {
+                let mcp = self.posed.sweeps[d.index()].joint_param(1);
+                (0..bindings.primary.len())
+                    .filter(|&v| {
+                        bindings.primary[v] == d
+                            && bindings.of(v).iter().any(|b| {
+                                b.sweep as usize == d.index() && b.weight > 0.5 && b.t() >= mcp
+                            })
+                    })
+                    .map(|v| v as u32)
+                    .collect()
+            })
+            .collect();
+        let mut skin = vec![Vec3::ZERO; bindings.primary.len()];
+        // How far past pressing the digit is (positive: it presses): its
+        // skin (Eq. (1) alone) [`GRASP_PRESS`] into the object, or a
+        // finger [`PRESS`] onto the thumb, which closed first.
+        let mut depth = |h: &mut Fitter, pose: &Pose, d: Digit| {
             h.pose_sweeps(pose);
-            let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
-            c.digit_spheres(d)
-                .map(|i| c.spheres()[i].radius - shape.distance(c.centre_on(i, sweeps)).0)
+            binding::reconstruct(&h.stages.bindings, &h.posed, &mut skin);
+            let sunk = skin_of[d.index()]
+                .iter()
+                .map(|&v| -shape.distance(skin[v as usize]).0)
                 .fold(f32::NEG_INFINITY, f32::max)
+                - GRASP_PRESS;
+            if d == Digit::Thumb {
+                sunk
+            } else {
+                let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
+                sunk.max(c.depth_between(d, &[Digit::Thumb], sweeps) - PRESS)
+            }
         };
         let mut pose = base;
         for d in Digit::ALL {
@@ -331,12 +367,12 @@ impl<'a> Fitter<'a> {
                 }
                 p
             };
-            let s = if depth(self, &at(0.0), d) >= PRESS {
+            let s = if depth(self, &at(0.0), d) >= 0.0 {
                 0.0
-            } else if depth(self, &at(1.0), d) < PRESS {
+            } else if depth(self, &at(1.0), d) < 0.0 {
                 1.0
             } else {
-                first_press(|s| depth(self, &at(s), d) >= PRESS)
+                first_press(|s| depth(self, &at(s), d) >= 0.0)
             };
             pose = at(s);
         }

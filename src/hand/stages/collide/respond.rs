@@ -3,13 +3,19 @@
 //! separating plane, and the primitive's skin past that plane is pushed
 //! back along its normal by the same soft floor as folding, fading out with
 //! distance from the contact. Both sides give way. Objects are rigid: skin
-//! inside one is pushed out to its surface, vertex by vertex.
+//! inside one is pushed out to its surface, vertex by vertex, with a soft
+//! zone of only [`OBJECT_SOFT`], so skin that touches an object stays on it.
 
 use glam::Vec3;
 
 use super::{Collisions, MARGIN};
-use crate::hand::stages::fold::{soft_push, soft_push_within, SOFT};
+use crate::hand::stages::fold::{soft_push_within, SOFT};
 use crate::hand::stages::smoothstep;
+
+/// Soft zone (metres) of the push out of a held object: narrow, so that
+/// skin that touches the object stays on its surface instead of standing
+/// off it.
+pub const OBJECT_SOFT: f32 = 0.00025;
 
 /// Number of parts the response tracks (five digits and the palm).
 const PARTS: usize = 6;
@@ -188,7 +194,7 @@ impl Response {
         for obj in &collisions.objects {
             for p in positions.iter_mut() {
                 let (dist, n) = obj.shape.distance(*p);
-                let push = soft_push(dist);
+                let push = soft_push_within(dist, OBJECT_SOFT);
                 if push > 0.0 {
                     *p += n * push;
                     moved += 1;
