@@ -51,16 +51,16 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 /// with a little room, which a change may lower but not exceed. The method
 /// does not reach zero everywhere, and the note says where.
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
-    (("default", "fist"), 160),   // measured 151
-    (("default", "pinch"), 152),  // measured 145
-    (("default", "ok"), 130),     // measured 124
+    (("default", "fist"), 153),   // measured 147
+    (("default", "pinch"), 169),  // measured 163 (the pads now meet)
+    (("default", "ok"), 132),     // measured 126 (the pads now meet)
     (("default", "victory"), 73), // measured 67
-    (("default", "ball"), 105),   // measured 97 (the grasp closes on the skin)
-    (("webxr", "fist"), 34),      // measured 30
+    (("default", "ball"), 103),   // measured 97
+    (("webxr", "fist"), 33),      // measured 30
     (("webxr", "pinch"), 9),      // measured 9
-    (("webxr", "ok"), 3),         // measured 2
+    (("webxr", "ok"), 21),        // measured 19 (the pads now meet)
     (("webxr", "victory"), 32),   // measured 29
-    (("webxr", "ball"), 2),       // measured 1
+    (("webxr", "ball"), 1),       // measured 0
 ];
 
 /// The largest rise, with folding, in the share of the projected band's
@@ -557,4 +557,51 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
         assert!(held >= 3, "{name}: {held} fingers meet the ball");
         h.remove_object(id).unwrap();
     }
+}
+
+/// Where a fitted pose brings the thumb's and the index's pads together
+/// (pinch and ok: their skins within half a millimetre before the
+/// response), the response leaves them meeting: within half a millimetre,
+/// neither a gap between them nor one inside the other.
+#[test]
+fn the_pads_of_a_pinch_meet() {
+    use sweephand::quality::{contact::ContactGauge, Regions};
+    let mut all = hands();
+    all.push((
+        "default left",
+        Hand::default_hand(Side::Left, 3000).unwrap(),
+    ));
+    let mut judged = 0;
+    for (name, mut h) in all {
+        let gauge = ContactGauge::new(&Regions::new(&h));
+        let pads = |h: &Hand| {
+            let p = h.deformed();
+            let a = gauge.pad_gap(p, "thumb.P2", "index.P3").unwrap();
+            a.min(gauge.pad_gap(p, "index.P3", "thumb.P2").unwrap())
+        };
+        for pose in ["pinch", "ok"] {
+            h.set_preset(pose).unwrap();
+            set(&mut h, true, false);
+            h.update();
+            let before = pads(&h);
+            h.set_options(Options::default());
+            h.update();
+            let after = pads(&h);
+            println!(
+                "{name} {pose}: pads {:.2} mm apart before the response, {:.2} mm after",
+                before * 1e3,
+                after * 1e3
+            );
+            if before.abs() > 0.0005 {
+                continue;
+            }
+            judged += 1;
+            assert!(
+                after.abs() <= 0.0005,
+                "{name} {pose}: the pads are {} mm apart",
+                after * 1e3
+            );
+        }
+    }
+    assert!(judged >= 4, "only {judged} poses bring the pads together");
 }

@@ -2,7 +2,8 @@
 //! articulates to the joint angles and the sweeps follow it ([`Posed`]);
 //! then the [`Pipeline`] runs the stages on that one value, in order:
 //! Eq. (1) and blending → the palm-control surface and Eq. (2) → folding →
-//! collision detection and response → the flesh's volume given back (then
+//! collision detection and response (the thumb on the fingers resolved on
+//! the skin) → the flesh's volume given back (then
 //! folding and the response once more) → normals. Everything that does not
 //! depend on the pose (bindings, weights, primitives, welding) is built once
 //! with the pipeline, and every buffer an update writes is allocated then.
@@ -16,7 +17,7 @@ use crate::hand::model::dof::{Bends, Pose};
 use crate::hand::model::mesh::{compute_normals, Mesh, WeldMap};
 use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, JOINT_COUNT};
 use crate::hand::stages::binding::{self, Bindings};
-use crate::hand::stages::collide::{Collisions, Response, Settings};
+use crate::hand::stages::collide::{Collisions, Response, Settings, SkinContact};
 use crate::hand::stages::flesh::{Flesh, BULGE_SOFT};
 use crate::hand::stages::fold::Folding;
 use crate::hand::stages::palm::Palm;
@@ -138,6 +139,7 @@ pub struct Pipeline {
     pub(crate) folding: Folding,
     pub(crate) collisions: Collisions,
     response: Response,
+    skin: SkinContact,
     flesh: Flesh,
     pub(crate) skinning: Skinning,
     weld: WeldMap,
@@ -178,6 +180,7 @@ impl Pipeline {
             Settings::default(),
         )?;
         let response = Response::new(&collisions, n);
+        let skin = SkinContact::new(&mesh.positions, &rest.sweeps, &bindings);
         let flesh = Flesh::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &rest.sweeps, rig, n);
         Ok(Pipeline {
@@ -186,6 +189,7 @@ impl Pipeline {
             folding,
             collisions,
             response,
+            skin,
             flesh,
             skinning,
             weld,
@@ -253,6 +257,7 @@ impl Pipeline {
             self.collisions
                 .detect(posed, &self.palm, Some(&mut self.response));
             self.response.apply(&self.collisions, &mut self.deformed);
+            self.skin.apply(posed, &self.collisions, &mut self.deformed);
         } else {
             self.collisions.detect(posed, &self.palm, None);
         }
@@ -268,6 +273,7 @@ impl Pipeline {
             if self.options.resolve_collisions {
                 self.response
                     .apply_within(&self.collisions, &mut self.deformed, BULGE_SOFT);
+                self.skin.apply(posed, &self.collisions, &mut self.deformed);
             }
         }
     }

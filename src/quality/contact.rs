@@ -3,8 +3,10 @@
 //! between each digit's skin and a held object.
 //!
 //! - **Pad gap**: the smallest signed distance from a vertex of region `a`
-//!   to the surface of region `b` (its closest triangle; the sign by that
-//!   triangle's outward normal). A thumb that presses the index in a pinch
+//!   to the surface of region `b` (its closest triangle; negative when the
+//!   closest point is inside that triangle's face and the vertex lies
+//!   behind it: a closest point on an edge, at the region's open border
+//!   especially, says nothing about the side). A thumb that presses the index in a pinch
 //!   should meet it within half a millimetre: neither a gap nor an overlap.
 //! - **Object gaps**: for each digit, the smallest signed distance from its
 //!   skin to the object's surface. A digit meant to hold the object
@@ -19,36 +21,42 @@ use crate::hand::Digit;
 /// The closest point to `p` on triangle `(a, b, c)`.
 #[must_use]
 pub fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    closest_with_region(p, a, b, c).0
+}
+
+/// The closest point, and whether it lies inside the face (not on an edge
+/// or a corner).
+fn closest_with_region(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> (Vec3, bool) {
     // Voronoi regions of the vertices, then the edges, then the face.
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
     if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
+        return (a, false);
     }
     let bp = p - b;
     let (d3, d4) = (ab.dot(bp), ac.dot(bp));
     if d3 >= 0.0 && d4 <= d3 {
-        return b;
+        return (b, false);
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
+        return (a + ab * (d1 / (d1 - d3)), false);
     }
     let cp = p - c;
     let (d5, d6) = (ab.dot(cp), ac.dot(cp));
     if d6 >= 0.0 && d5 <= d6 {
-        return c;
+        return (c, false);
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
+        return (a + ac * (d2 / (d2 - d6)), false);
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+        return (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))), false);
     }
     let denom = 1.0 / (va + vb + vc);
-    a + ab * (vb * denom) + ac * (vc * denom)
+    (a + ab * (vb * denom) + ac * (vc * denom), true)
 }
 
 /// The skin of each digit and region, for gap measures.
@@ -95,11 +103,15 @@ impl ContactGauge {
             let q = p[v as usize];
             for t in &self.tris[ib] {
                 let (x, y, z) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
-                let c = closest_on_triangle(q, x, y, z);
+                let (c, face) = closest_with_region(q, x, y, z);
                 let dist = (q - c).length();
                 if dist < best.0 {
                     let n = (y - x).cross(z - x);
-                    let side = if n.dot(q - c) < 0.0 { -1.0 } else { 1.0 };
+                    let side = if face && n.dot(q - c) < 0.0 {
+                        -1.0
+                    } else {
+                        1.0
+                    };
                     best = (dist, side * dist);
                 }
             }

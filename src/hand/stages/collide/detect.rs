@@ -22,6 +22,23 @@ impl Collisions {
         (1..d.joints().len() - 1).map(|k| bends.at(d, k)).sum()
     }
 
+    /// How much digits `a` and `b` (indices) may touch in this pose, by
+    /// their joint angles alone: two fingers that are not neighbours only
+    /// when one is curled [`CROSS_FLEX`] more than the other, eased in over
+    /// [`EASE`].
+    pub(crate) fn pair_cull(&self, bends: &Bends, a: usize, b: usize) -> f32 {
+        let (a, b) = (a.min(b), a.max(b));
+        if a > 0 && b - a > 1 {
+            let (fa, fb) = (
+                Collisions::curl(bends, Digit::ALL[a]),
+                Collisions::curl(bends, Digit::ALL[b]),
+            );
+            smoothstep(((fa - fb).abs() - CROSS_FLEX) / EASE)
+        } else {
+            1.0
+        }
+    }
+
     fn push_contact(&mut self, c: Contact) {
         if self.contacts.len() < MAX_CONTACTS {
             self.contacts.push(c);
@@ -67,11 +84,7 @@ impl Collisions {
             for b in a + 1..5 {
                 // Culled by the joint angles, eased in over EASE past the
                 // threshold.
-                let cull = if a > 0 && b - a > 1 {
-                    smoothstep(((flex[a] - flex[b]).abs() - CROSS_FLEX) / EASE)
-                } else {
-                    1.0
-                };
+                let cull = self.pair_cull(&posed.bends, a, b);
                 if cull <= 0.0 {
                     continue;
                 }
@@ -103,7 +116,9 @@ impl Collisions {
                                 b: pb,
                             });
                         }
-                        if let Some(r) = response.as_deref_mut() {
+                        // The thumb's contacts are resolved on the skin
+                        // (`skin`); the spheres only report them.
+                        if let Some(r) = response.as_deref_mut().filter(|_| a != 0) {
                             r.add(i, b, point, n, reach, cull);
                             r.add(j, a, point, -n, reach, cull);
                         }

@@ -28,19 +28,22 @@
 //! overlaps are averaged (weighted by depth) into one separating plane, and
 //! the primitive's skin that lies past that plane is pushed back along its
 //! normal by the same soft floor as folding, fading out with distance from
-//! the contact point. Both sides give way, so surfaces flatten against each
-//! other. Objects are rigid: skin inside an object is pushed out to its
+//! the contact point. Both sides give way, so surfaces flatten against each other. The
+//! thumb's contacts with the fingers are resolved on the skin instead
+//! ([`skin`]): both skins move to one interface between them, so a pinch's
+//! pads meet. Objects are rigid: skin inside an object is pushed out to its
 //! surface, vertex by vertex. Every step is continuous in the pose: a
 //! contact fades in over [`MARGIN`] before the spheres touch, and pairs at
 //! the edge of what is tested (culled by angles, beside a plane's disc) ease
 //! in, so an animated pose does not snap. With the flesh stage on, the
-//! pipeline runs the response once more after it, with the narrower soft
-//! zone [`crate::hand::stages::flesh::BULGE_SOFT`], so the bulges stay out
-//! of the contacts.
+//! pipeline runs the response (and the skin contact) once more after it,
+//! with the narrower soft zone
+//! [`crate::hand::stages::flesh::BULGE_SOFT`], so the bulges stay out of
+//! the contacts.
 //!
 //! Files: [`part`] (what touches), [`settings`] (sampling), `build`
-//! (primitives at rest), [`objects`], `detect`, [`respond`] and `query`
-//! (depths for fitting poses).
+//! (primitives at rest), [`objects`], `detect`, [`respond`], [`skin`] and
+//! `query` (depths for fitting poses).
 
 mod build;
 mod detect;
@@ -49,6 +52,7 @@ pub mod part;
 mod query;
 pub mod respond;
 pub mod settings;
+pub mod skin;
 
 use glam::Vec3;
 
@@ -60,6 +64,7 @@ pub use objects::Object;
 pub use part::{Contact, Part, OBJECT_CODE, PALM_CODE};
 pub use respond::Response;
 pub use settings::Settings;
+pub use skin::SkinContact;
 
 /// A finger whose MCP, PIP and DIP bends add up to less than this cannot
 /// reach its palm (radians).

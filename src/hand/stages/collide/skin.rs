@@ -1,0 +1,564 @@
+//! Contact between the thumb and the fingers judged on the skin, not on
+//! spheres: each digit is the generalised cylinder its sweep makes, with
+//! the radius its own skin has at rest, `R(s, θ)`. A vertex of the other
+//! digit at `(s, θ, d)` in that digit's sweep frame is inside it by
+//! `R(s, θ) − d`. Both skins give way to one interface halfway between
+//! them: each vertex inside the other digit moves out (radially from that
+//! digit's axis) by half its depth, plus [`CLEAR`], so the pads of a pinch
+//! meet instead of both standing off the spheres' separating plane, and the
+//! flesh stage gives the pressed volume back beside the patch.
+//!
+//! The thumb's contacts are the ones the skin can judge: pad against pad or
+//! against a finger's side, where both maps are known. Neighbouring
+//! fingers touch along their webs, where neither map is (the web's skin
+//! belongs to both), so their contacts stay with the spheres' response.
+//!
+//! **Map.** `R(s, θ)` is tabulated at rest from the vertices the digit owns
+//! (its largest weight, above one half) from just before its MCP (the
+//! thumb: from a third of the way up its metacarpal) to the tip, binned by
+//! `s` (the sweep's `t`, continued past the tip by the axial offset over
+//! the sweep's length) and `θ`; bins no vertex reaches stay unknown, and a
+//! lookup there fades out.
+//!
+//! **Allowance.** Where the rest mesh already lies inside (or within the
+//! soft zone of) another digit's map (the map's bins, the thenar against
+//! the index's base), that depth is the map's, not a contact. It is
+//! forgiven while the vertex stays where it was relative to that digit, and
+//! fades as it slides away from there.
+//!
+//! Continuous in the pose: depths, fades and the cull by the joint angles
+//! are continuous, and the push is the soft floor of folding. Allocates
+//! nothing per update.
+
+use glam::{Mat3, Vec3};
+
+use super::Collisions;
+use crate::hand::model::skeleton::Digit;
+use crate::hand::pipeline::Posed;
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::fold::soft_push_within;
+use crate::hand::stages::smoothstep;
+use crate::hand::stages::sweep::{Sweep, SweepPoint, SweepTable};
+
+/// Length of a map bin along the sweep, metres.
+const BIN: f32 = 0.0015;
+
+/// Map bins around the sweep.
+const SECTORS: usize = 24;
+
+/// Soft zone of the push, metres: skin clear of the interface by more than
+/// this is not moved.
+pub const SKIN_SOFT: f32 = 0.0005;
+
+/// Rest overlap is forgiven within this distance (metres, along the skin)
+/// of where the vertex was at rest relative to the other digit, and fades
+/// out over as much again.
+const STAY: f32 = 0.002;
+
+/// Projection steps onto a sweep.
+const STEPS: usize = 3;
+
+/// How far (metres) each skin stops short of the interface, beyond the
+/// soft floor's gap: the faces between the vertices stay apart too.
+pub const CLEAR: f32 = 0.0002;
+
+/// How far past its depth (in soft zones) rest overlap is forgiven, so
+/// that the rest pose moves nothing.
+const SLACK: f32 = 3.0;
+
+/// A vertex farther than this (metres) from every capsule of a digit is
+/// not placed on its map: the push is zero from `2 (GAP + SKIN_SOFT +
+/// CLEAR)` = 1.7 mm clear of the skin on, and a capsule's chord strays
+/// from the curved axis by less than the rest.
+const REACH: f32 = 0.003;
+
+/// Whether the skin contact judges digits `a` and `b` (indices): the
+/// thumb against a finger.
+fn thumb_pair(a: usize, b: usize) -> bool {
+    a != b && (a == 0 || b == 0)
+}
+
+/// One digit's rest radius `R(s, θ)` and its current capsules.
+#[derive(Debug, Clone, PartialEq)]
+struct Map {
+    s0: f32,
+    s1: f32,
+    rows: usize,
+    /// `rows × SECTORS` radii and whether each is known (1) or not (0).
+    radius: Vec<f32>,
+    known: Vec<f32>,
+    /// The rest sweep's length, metres.
+    length: f32,
+    /// Capsules along the axis: `(t from, t to, radius)`.
+    spans: Vec<(f32, f32, f32)>,
+    /// Their current end points.
+    ends: Vec<(Vec3, Vec3)>,
+    /// A sphere around every capsule, [`REACH`] included: centre, squared
+    /// radius.
+    bound: (Vec3, f32),
+    /// The same around each capsule.
+    span_bounds: Vec<(Vec3, f32)>,
+    /// The cross-sectional planes where each stretch starts and ends
+    /// (point, the sweep's direction there).
+    span_planes: Vec<[(Vec3, Vec3); 2]>,
+}
+
+/// Where a point is relative to a digit's sweep.
+#[derive(Debug, Clone, Copy)]
+struct Place {
+    s: f32,
+    theta: f32,
+    d: f32,
+    /// World direction out from the axis.
+    out: Vec3,
+    /// 1, fading to 0 as the point lies past the plane where the map
+    /// starts (it is judged on the first row there).
+    fade: f32,
+}
+
+impl Map {
+    fn s_of(&self, t: f32, z: f32) -> f32 {
+        if t >= 1.0 - 1e-6 && z > 0.0 {
+            1.0 + z / self.length
+        } else {
+            t
+        }
+    }
+
+    /// `(R, known)` at `(s, θ)`, bilinear, wrapping in `θ`.
+    fn lookup(&self, s: f32, theta: f32) -> (f32, f32) {
+        if s < self.s0 || s > self.s1 {
+            return (0.0, 0.0);
+        }
+        let y = (s - self.s0) / (self.s1 - self.s0) * (self.rows - 1) as f32;
+        let i = (y.floor() as usize).min(self.rows - 2);
+        let fy = y - i as f32;
+        let x = theta.rem_euclid(std::f32::consts::TAU) / std::f32::consts::TAU * SECTORS as f32;
+        let j = (x.floor() as usize) % SECTORS;
+        let fx = x - x.floor();
+        let j1 = (j + 1) % SECTORS;
+        let mut sum = 0.0;
+        let mut w = 0.0;
+        for (r, wr) in [(i, 1.0 - fy), (i + 1, fy)] {
+            for (c, wc) in [(j, 1.0 - fx), (j1, fx)] {
+                let k = r * SECTORS + c;
+                let ww = wr * wc * self.known[k];
+                sum += ww * self.radius[k];
+                w += ww;
+            }
+        }
+        if w <= 1e-6 {
+            (0.0, 0.0)
+        } else {
+            (sum / w, w)
+        }
+    }
+
+    /// Where `p` is relative to this digit's sweep `table` within capsule
+    /// `k`'s stretch of it (starting from the closest point of its chord),
+    /// or `None` when `p` is more than [`REACH`] clear of the capsule.
+    /// Each stretch gives its own answer, continuous in `p`: where two
+    /// stretches meet at a bent joint, a point can lie in both their
+    /// cross-sections, and choosing one would jump.
+    fn place_in(&self, table: &SweepTable, p: Vec3, k: usize) -> Option<Place> {
+        let (a, b) = self.ends[k];
+        let (t0, t1, r) = self.spans[k];
+        let ab = b - a;
+        let f = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+        if (a + ab * f - p).length() - r > REACH {
+            return None;
+        }
+        let (lo, hi) = (t0.max(self.s0).min(1.0), t1.min(1.0));
+        let mut t = (t0 + (t1 - t0) * f).clamp(lo, hi);
+        let mut frame = table.frame(SweepPoint::at(t));
+        for _ in 0..STEPS {
+            let z = frame.0.z_axis.dot(p - frame.1);
+            t = (t + z / self.length).clamp(lo, hi);
+            frame = table.frame(SweepPoint::at(t));
+        }
+        let (m, o): (Mat3, Vec3) = frame;
+        let q = p - o;
+        let (x, y, z) = (m.x_axis.dot(q), m.y_axis.dot(q), m.z_axis.dot(q));
+        let d = (x * x + y * y).sqrt();
+        if d < 1e-6 {
+            return None;
+        }
+        // Past either end of the stretch (not past the tip, which the map
+        // goes on to close), the point belongs to the next one: how far,
+        // from the end planes themselves (continuous in `p`).
+        let [(o0, z0), (o1, z1)] = self.span_planes[k];
+        let mut past = (-(p - o0).dot(z0)).max(0.0);
+        if hi < 1.0 {
+            past = past.max((p - o1).dot(z1));
+        }
+        Some(Place {
+            s: self.s_of(t, z),
+            theta: y.atan2(x),
+            d,
+            out: (m.x_axis * x + m.y_axis * y) / d,
+            fade: 1.0 - smoothstep(past / BIN),
+        })
+    }
+
+    fn move_to(&mut self, table: &SweepTable) {
+        for (k, &(t0, t1, _)) in self.spans.iter().enumerate() {
+            let end = |t: f32| {
+                if t > 1.0 {
+                    let (m, o) = table.frame(SweepPoint::at(1.0));
+                    o + m.z_axis * ((t - 1.0) * self.length)
+                } else {
+                    table.frame(SweepPoint::at(t)).1
+                }
+            };
+            self.ends[k] = (end(t0), end(t1));
+            let plane = |t: f32| {
+                let (m, o) = table.frame(SweepPoint::at(t));
+                (o, m.z_axis)
+            };
+            let (lo, hi) = (t0.max(self.s0).min(1.0), t1.min(1.0));
+            self.span_planes[k] = [plane(lo), plane(hi)];
+        }
+        for (k, (a, b)) in self.ends.iter().enumerate() {
+            let r = 0.5 * (*b - *a).length() + self.spans[k].2 + REACH;
+            self.span_bounds[k] = ((*a + *b) * 0.5, r * r);
+        }
+        let c = self.ends.iter().map(|(a, b)| *a + *b).sum::<Vec3>() / (2 * self.ends.len()) as f32;
+        let r = self
+            .ends
+            .iter()
+            .zip(&self.spans)
+            .map(|((a, b), sp)| (*a - c).length().max((*b - c).length()) + sp.2)
+            .fold(0.0f32, f32::max)
+            + REACH;
+        self.bound = (c, r * r);
+    }
+}
+
+/// Skin-to-skin contact between the digits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkinContact {
+    maps: Vec<Map>,
+    /// The vertices each digit owns.
+    owned: [Vec<u32>; 5],
+    /// For each owned vertex (in the order of `owned`, digit by digit) and
+    /// each digit: where it was at rest relative to that digit `(s, θ)`
+    /// and the depth forgiven there.
+    rest: Vec<[(f32, f32, f32); 5]>,
+    /// Scratch: each vertex's push.
+    push: Vec<Vec3>,
+    moved: u32,
+}
+
+impl SkinContact {
+    /// The maps and allowances of a hand at rest.
+    #[must_use]
+    pub fn new(rest: &[Vec3], sweeps: &[Sweep; 5], bindings: &Bindings) -> SkinContact {
+        let n = rest.len();
+        let mut owned: [Vec<u32>; 5] = Default::default();
+        let mut maps = Vec::with_capacity(5);
+        for s in sweeps {
+            let k = s.digit.index();
+            let (c, m) = (s.joint_param(0), s.joint_param(1));
+            let s0 = if s.digit == Digit::Thumb {
+                c + (m - c) / 3.0
+            } else {
+                m - 0.15 * (m - c)
+            };
+            let o = s.key_origins();
+            let length: f32 = o.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+            let mut samples = Vec::new();
+            for v in 0..n {
+                if bindings.primary[v] != s.digit {
+                    continue;
+                }
+                let Some(b) = bindings.of(v).iter().find(|b| b.sweep as usize == k) else {
+                    continue;
+                };
+                if b.weight <= 0.5 || b.t() < s0 {
+                    continue;
+                }
+                owned[k].push(v as u32);
+                let (theta, d) = b.polar();
+                let z = b.local.z;
+                let sv = if b.t() >= 1.0 - 1e-6 && z > 0.0 {
+                    1.0 + z / length
+                } else {
+                    b.t()
+                };
+                samples.push((sv, theta, d));
+            }
+            let mut s1 = samples.iter().map(|x| x.0).fold(s0 + 1e-3, f32::max);
+            let mut rows = (((s1 - s0) * length / BIN).ceil() as usize + 1).max(2);
+            let mut sum = vec![0.0f32; rows * SECTORS];
+            let mut count = vec![0.0f32; rows * SECTORS];
+            for &(sv, theta, d) in &samples {
+                let i = (((sv - s0) / (s1 - s0)) * (rows - 1) as f32).round() as usize;
+                let x = theta.rem_euclid(std::f32::consts::TAU) / std::f32::consts::TAU;
+                let j = ((x * SECTORS as f32).round() as usize) % SECTORS;
+                sum[i.min(rows - 1) * SECTORS + j] += d;
+                count[i.min(rows - 1) * SECTORS + j] += 1.0;
+            }
+            let mut radius: Vec<f32> = sum
+                .iter()
+                .zip(&count)
+                .map(|(s, c)| if *c > 0.0 { s / c } else { 0.0 })
+                .collect();
+            let mut known: Vec<f32> = count.iter().map(|c| f32::from(*c > 0.0)).collect();
+            // Bins between known ones (the mesh is coarser than the map):
+            // the mean of their known neighbours.
+            let (r0, k0) = (radius.clone(), known.clone());
+            for i in 0..rows {
+                for j in 0..SECTORS {
+                    if k0[i * SECTORS + j] > 0.0 {
+                        continue;
+                    }
+                    let mut acc = (0.0, 0.0);
+                    for (di, dj) in [(-1i32, 0i32), (1, 0), (0, -1), (0, 1)] {
+                        let a = i as i32 + di;
+                        if !(0..rows as i32).contains(&a) {
+                            continue;
+                        }
+                        let b = (j as i32 + dj).rem_euclid(SECTORS as i32) as usize;
+                        let q = a as usize * SECTORS + b;
+                        if k0[q] > 0.0 {
+                            acc = (acc.0 + r0[q], acc.1 + 1.0);
+                        }
+                    }
+                    if acc.1 >= 2.0 {
+                        radius[i * SECTORS + j] = acc.0 / acc.1;
+                        known[i * SECTORS + j] = 1.0;
+                    }
+                }
+            }
+            // Closed past the tip: one more row of radius 0.
+            s1 += (s1 - s0) / (rows - 1) as f32;
+            rows += 1;
+            radius.extend([0.0; SECTORS]);
+            known.extend([1.0; SECTORS]);
+            // Capsules: between the joints from the map's start, and the
+            // tip's cap.
+            let mut cuts = vec![s0];
+            for j in 1..s.digit.joints().len() {
+                let t = s.joint_param(j);
+                if t > s0 + 1e-4 {
+                    cuts.push(t);
+                }
+            }
+            if s1 > 1.0 {
+                cuts.push(s1);
+            }
+            let spans: Vec<(f32, f32, f32)> = cuts
+                .windows(2)
+                .map(|w| {
+                    let r = samples
+                        .iter()
+                        .filter(|x| x.0 >= w[0] - 0.02 && x.0 <= w[1] + 0.02)
+                        .map(|x| x.2)
+                        .fold(0.0f32, f32::max);
+                    (w[0], w[1], r)
+                })
+                .collect();
+            let mut map = Map {
+                s0,
+                s1,
+                rows,
+                radius,
+                known,
+                length,
+                ends: vec![(Vec3::ZERO, Vec3::ZERO); spans.len()],
+                bound: (Vec3::ZERO, 0.0),
+                span_bounds: vec![(Vec3::ZERO, 0.0); spans.len()],
+                span_planes: vec![[(Vec3::ZERO, Vec3::Z); 2]; spans.len()],
+                spans,
+            };
+            map.move_to(&s.table);
+            maps.push(map);
+        }
+        let mut rest_at = Vec::new();
+        for (a, list) in owned.iter().enumerate() {
+            for &v in list {
+                let mut row = [(f32::NAN, 0.0, 0.0); 5];
+                for (b, map) in maps.iter().enumerate() {
+                    if !thumb_pair(a, b) {
+                        continue;
+                    }
+                    // The deepest of the stretches it lies in.
+                    for k in 0..map.spans.len() {
+                        if let Some(pl) = map.place_in(&sweeps[b].table, rest[v as usize], k) {
+                            let (r, known) = map.lookup(pl.s, pl.theta);
+                            if known * pl.fade <= 0.0 {
+                                continue;
+                            }
+                            let allow = (r - pl.d + SLACK * SKIN_SOFT).max(0.0);
+                            if allow > row[b].2 || row[b].0.is_nan() {
+                                row[b] = (pl.s, pl.theta, allow);
+                            }
+                        }
+                    }
+                }
+                rest_at.push(row);
+            }
+        }
+        SkinContact {
+            maps,
+            owned,
+            rest: rest_at,
+            push: vec![Vec3::ZERO; n],
+            moved: 0,
+        }
+    }
+
+    /// Vertices the last [`SkinContact::apply`] moved.
+    #[must_use]
+    pub fn moved(&self) -> u32 {
+        self.moved
+    }
+
+    /// Moves both skins of every touching pair of digits to the interface
+    /// between them. `collisions` culls the pairs that cannot touch in this
+    /// pose (as its detection does). Allocates nothing.
+    pub fn apply(&mut self, posed: &Posed, collisions: &Collisions, positions: &mut [Vec3]) {
+        for (k, map) in self.maps.iter_mut().enumerate() {
+            map.move_to(&posed.sweeps[k].table);
+        }
+        let mut moved = 0;
+        let mut row0 = 0;
+        for a in 0..5 {
+            for b in 0..5 {
+                if !thumb_pair(a, b) {
+                    continue;
+                }
+                let cull = collisions.pair_cull(&posed.bends, a, b);
+                if cull <= 0.0 {
+                    continue;
+                }
+                let map = &self.maps[b];
+                let table = &posed.sweeps[b].table;
+                for (i, &v) in self.owned[a].iter().enumerate() {
+                    let p = positions[v as usize];
+                    if (p - map.bound.0).length_squared() > map.bound.1 {
+                        continue;
+                    }
+                    let (s_rest, th_rest, allow) = self.rest[row0 + i][b];
+                    // Each stretch's push, averaged with the pushes as
+                    // weights (continuous where two stretches meet).
+                    let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
+                    for (k, &(c, r2)) in map.span_bounds.iter().enumerate() {
+                        if (p - c).length_squared() > r2 {
+                            continue;
+                        }
+                        let Some(pl) = map.place_in(table, p, k) else {
+                            continue;
+                        };
+                        let (r, known) = map.lookup(pl.s, pl.theta);
+                        if known <= 0.0 {
+                            continue;
+                        }
+                        let forgive = if allow > 0.0 {
+                            let ds = (pl.s - s_rest) * map.length;
+                            let dth = (pl.theta - th_rest + std::f32::consts::PI)
+                                .rem_euclid(std::f32::consts::TAU)
+                                - std::f32::consts::PI;
+                            let slide = (ds * ds + (dth * pl.d).powi(2)).sqrt();
+                            allow * (1.0 - smoothstep((slide - STAY) / STAY))
+                        } else {
+                            0.0
+                        };
+                        let depth = r - pl.d - forgive;
+                        // Out to halfway: its height over the interface is
+                        // `−depth / 2`. Eased out where the map is not known
+                        // and past the stretch's ends.
+                        let amount = soft_push_within(-0.5 * depth - CLEAR, SKIN_SOFT)
+                            * known.min(1.0)
+                            * pl.fade;
+                        if amount > 0.0 {
+                            let w = amount * amount;
+                            sum += pl.out * (amount * w);
+                            weight += w;
+                        }
+                    }
+                    if weight > 0.0 {
+                        self.push[v as usize] += sum * (cull / weight);
+                    }
+                }
+            }
+            row0 += self.owned[a].len();
+        }
+        for owned in &self.owned {
+            for &v in owned {
+                let q = &mut self.push[v as usize];
+                if *q != Vec3::ZERO {
+                    positions[v as usize] += *q;
+                    *q = Vec3::ZERO;
+                    moved += 1;
+                }
+            }
+        }
+        self.moved = moved;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::{Hand, Side};
+
+    /// Each digit's map gives its own skin back at rest: the radius it
+    /// tabulates where each of its vertices lies is that vertex's distance
+    /// from the axis (four in five are placed where the map is known;
+    /// half of those within 0.1 mm, nine in ten within
+    /// 0.8 mm: the bins average a few vertices each).
+    #[test]
+    fn a_digits_map_holds_its_own_rest_skin() {
+        for side in [Side::Right, Side::Left] {
+            let h = Hand::default_hand(side, 3000).unwrap();
+            let rest = &h.rest_mesh().positions;
+            let c = SkinContact::new(rest, h.sweeps(), h.bindings());
+            for (k, map) in c.maps.iter().enumerate() {
+                let mut err: Vec<f32> = Vec::new();
+                for &v in &c.owned[k] {
+                    let p = rest[v as usize];
+                    let best = (0..map.spans.len())
+                        .filter_map(|s| map.place_in(&h.sweeps()[k].table, p, s))
+                        .filter(|pl| pl.fade >= 0.5)
+                        .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
+                        .filter(|((_, known), _)| *known >= 0.5)
+                        .map(|((r, _), d)| (r - d).abs())
+                        .fold(f32::INFINITY, f32::min);
+                    if best.is_finite() {
+                        err.push(best);
+                    }
+                }
+                assert!(
+                    err.len() * 5 >= c.owned[k].len() * 4,
+                    "{side:?} digit {k}: {} of {} placed",
+                    err.len(),
+                    c.owned[k].len()
+                );
+                err.sort_by(f32::total_cmp);
+                let q = |f: f32| err[((err.len() - 1) as f32 * f) as usize];
+                assert!(
+                    q(0.5) < 1e-4 && q(0.9) < 8e-4,
+                    "{side:?} digit {k}: median {} m, 90% {} m",
+                    q(0.5),
+                    q(0.9)
+                );
+            }
+        }
+    }
+
+    /// At rest nothing is pushed: every overlap the rest mesh has with
+    /// another digit's map is forgiven.
+    #[test]
+    fn the_rest_pose_moves_nothing() {
+        let mut h = Hand::default_hand(Side::Right, 3000).unwrap();
+        h.set_preset("rest").unwrap();
+        h.update();
+        let rest = h.rest_mesh().positions.clone();
+        let mut c = SkinContact::new(&rest, h.sweeps(), h.bindings());
+        let mut p = rest.clone();
+        c.apply(h.posed(), h.collisions(), &mut p);
+        assert_eq!(c.moved(), 0);
+        assert_eq!(p, rest);
+    }
+}
