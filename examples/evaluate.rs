@@ -159,10 +159,9 @@ fn main() {
 /// (empty without one).
 fn contact_json(gauge: &ContactGauge, h: &Hand) -> String {
     let p = h.deformed();
-    let pad = [("thumb.P2", "index.P3"), ("index.P3", "thumb.P2")]
-        .iter()
-        .filter_map(|(a, b)| gauge.pad_gap(p, a, b))
-        .fold(f32::INFINITY, f32::min);
+    let pad = gauge
+        .gap_between(p, "thumb.P2", "index.P3")
+        .unwrap_or(f32::NAN);
     let objects = h
         .objects()
         .first()

@@ -15,12 +15,23 @@ use glam::Vec3;
 use sweephand::hand::pipeline::Options;
 use sweephand::hand::stages::collide::{Part, Settings, Shape};
 use sweephand::hand::{Digit, Hand, HandError, Side};
+use sweephand::quality::{contact::ContactGauge, Regions};
 
 fn hands() -> Vec<(&'static str, Hand)> {
     vec![
         ("default", Hand::default_hand(Side::Right, 7500).unwrap()),
         ("webxr", hands::webxr()),
     ]
+}
+
+/// [`hands`] and the default left hand (fewer vertices).
+fn hands_with_a_left_one() -> Vec<(&'static str, Hand)> {
+    let mut all = hands();
+    all.push((
+        "default left",
+        Hand::default_hand(Side::Left, 3000).unwrap(),
+    ));
+    all
 }
 
 /// Folding and the response on or off; the flesh's volume with the
@@ -345,25 +356,7 @@ fn the_response_is_continuous_while_a_pose_animates() {
         let mut worst = [0.0f32; 2];
         for (k, on) in [false, true].into_iter().enumerate() {
             set(&mut h, on, on);
-            let mut prev: Option<Vec<Vec3>> = None;
-            for i in 0..=120 {
-                let s = i as f32 / 120.0;
-                let mut pose = a;
-                for (p, (x, y)) in pose.iter_mut().zip(a.iter().zip(&b)) {
-                    *p = x + (y - x) * s;
-                }
-                h.set_angles(&pose).unwrap();
-                h.update();
-                if let Some(prev) = &prev {
-                    let step = prev
-                        .iter()
-                        .zip(h.deformed())
-                        .map(|(p, q)| (*p - *q).length())
-                        .fold(0.0, f32::max);
-                    worst[k] = worst[k].max(step);
-                }
-                prev = Some(h.deformed().to_vec());
-            }
+            worst[k] = hands::largest_step(&mut h, &a, &b, 120);
         }
         println!(
             "{name}: largest step {:.2} mm off, {:.2} mm on",
@@ -515,13 +508,7 @@ fn sampling_intervals_set_the_number_of_primitives() {
 /// hand as on the right.
 #[test]
 fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
-    use sweephand::quality::{contact::ContactGauge, Regions};
-    let mut all = hands();
-    all.push((
-        "default left",
-        Hand::default_hand(Side::Left, 3000).unwrap(),
-    ));
-    for (name, mut h) in all {
+    for (name, mut h) in hands_with_a_left_one() {
         let gauge = ContactGauge::new(&Regions::new(&h));
         let id = hold_ball(&mut h);
         h.update();
@@ -543,12 +530,8 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
                 held += 1;
                 continue;
             }
-            let on_thumb = h
-                .contacts()
-                .iter()
-                .any(|c| c.a == Part::Digit(Digit::Thumb) && c.b == Part::Digit(d));
             assert!(
-                on_thumb,
+                touching(&h, Part::Digit(Digit::Thumb), Part::Digit(d)),
                 "{name}: the {} is {} mm off the ball and off the thumb",
                 d.name(),
                 g * 1e3
@@ -565,19 +548,13 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
 /// neither a gap between them nor one inside the other.
 #[test]
 fn the_pads_of_a_pinch_meet() {
-    use sweephand::quality::{contact::ContactGauge, Regions};
-    let mut all = hands();
-    all.push((
-        "default left",
-        Hand::default_hand(Side::Left, 3000).unwrap(),
-    ));
     let mut judged = 0;
-    for (name, mut h) in all {
+    for (name, mut h) in hands_with_a_left_one() {
         let gauge = ContactGauge::new(&Regions::new(&h));
         let pads = |h: &Hand| {
-            let p = h.deformed();
-            let a = gauge.pad_gap(p, "thumb.P2", "index.P3").unwrap();
-            a.min(gauge.pad_gap(p, "index.P3", "thumb.P2").unwrap())
+            gauge
+                .gap_between(h.deformed(), "thumb.P2", "index.P3")
+                .unwrap()
         };
         for pose in ["pinch", "ok"] {
             h.set_preset(pose).unwrap();

@@ -20,28 +20,18 @@ fn both() -> Vec<(&'static str, Hand)> {
     ]
 }
 
-fn largest_move(a: &[f32], b: &[f32]) -> f32 {
-    a.chunks_exact(3)
-        .zip(b.chunks_exact(3))
-        .map(|(p, q)| {
-            let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-        })
-        .fold(0.0, f32::max)
-}
-
 #[test]
 fn the_rest_pose_is_left_as_it_is() {
     for (name, mut h) in both() {
         h.set_preset("rest").unwrap();
         h.update();
-        let on = h.positions().to_vec();
+        let on = h.deformed().to_vec();
         h.set_options(Options {
             keep_volume: false,
             ..h.options()
         });
         h.update();
-        let far = largest_move(&on, h.positions());
+        let far = hands::largest_move(&on, h.deformed());
         assert!(far < 1e-6, "{name}: the flesh moved skin {far} m at rest");
     }
 }
@@ -115,33 +105,6 @@ fn with_every_stage_it_keeps_more_flesh() {
     );
 }
 
-/// The largest step any vertex takes over `steps` frames from `from` to
-/// `to`.
-fn largest_step(
-    h: &mut Hand,
-    from: &sweephand::hand::model::dof::Pose,
-    to: &sweephand::hand::model::dof::Pose,
-    steps: usize,
-) -> f32 {
-    let mut last: Option<Vec<f32>> = None;
-    let mut most = 0.0f32;
-    for k in 0..=steps {
-        let s = k as f32 / steps as f32;
-        let mut p = *from;
-        for (x, (a, b)) in p.iter_mut().zip(from.iter().zip(to)) {
-            *x = a + (b - a) * s;
-        }
-        h.set_angles(&p).unwrap();
-        h.update();
-        let now = h.positions().to_vec();
-        if let Some(prev) = &last {
-            most = most.max(largest_move(prev, &now));
-        }
-        last = Some(now);
-    }
-    most
-}
-
 /// No popping: over 120 frames from flat to the fist and from flat to
 /// holding a ball, no vertex steps more than 1.25 times the largest step of
 /// the same animation with folding, the response and the flesh off.
@@ -165,7 +128,7 @@ fn animations_do_not_pop() {
             let mut most = [0.0f32; 2];
             for (i, o) in [Options::default(), off].into_iter().enumerate() {
                 h.set_options(o);
-                most[i] = largest_step(&mut h, &flat, &to, 120);
+                most[i] = hands::largest_step(&mut h, &flat, &to, 120);
             }
             h.set_options(Options::default());
             println!(

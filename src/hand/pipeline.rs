@@ -257,7 +257,7 @@ impl Pipeline {
             self.collisions
                 .detect(posed, &self.palm, Some(&mut self.response));
             self.response.apply(&self.collisions, &mut self.deformed);
-            self.skin.apply(posed, &self.collisions, &mut self.deformed);
+            self.skin.apply(posed, &mut self.deformed);
         } else {
             self.collisions.detect(posed, &self.palm, None);
         }
@@ -273,7 +273,7 @@ impl Pipeline {
             if self.options.resolve_collisions {
                 self.response
                     .apply_within(&self.collisions, &mut self.deformed, BULGE_SOFT);
-                self.skin.apply(posed, &self.collisions, &mut self.deformed);
+                self.skin.apply(posed, &mut self.deformed);
             }
         }
     }

@@ -119,6 +119,13 @@ impl ContactGauge {
         best.0.is_finite().then_some(best.1)
     }
 
+    /// [`ContactGauge::pad_gap`] both ways, the smaller: how far apart two
+    /// touching regions are (negative: one inside the other).
+    #[must_use]
+    pub fn gap_between(&self, p: &[Vec3], a: &str, b: &str) -> Option<f32> {
+        Some(self.pad_gap(p, a, b)?.min(self.pad_gap(p, b, a)?))
+    }
+
     /// Each digit's smallest signed distance to `shape` (metres, negative:
     /// inside), thumb first.
     #[must_use]

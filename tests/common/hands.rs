@@ -2,6 +2,8 @@
 //! `#[path]`).
 #![allow(dead_code)]
 
+use glam::Vec3;
+use sweephand::hand::model::dof::Pose;
 use sweephand::hand::pipeline::Options;
 use sweephand::hand::stages::collide::Shape;
 use sweephand::hand::{Hand, Side};
@@ -61,6 +63,35 @@ pub fn sink_mm(h: &Hand) -> f32 {
         .flat_map(|o| h.deformed().iter().map(|&p| -o.shape.distance(p).0))
         .fold(0.0f32, f32::max)
         * 1e3
+}
+
+/// The largest distance any vertex moves between two versions of the skin.
+pub fn largest_move(a: &[Vec3], b: &[Vec3]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (*p - *q).length())
+        .fold(0.0f32, f32::max)
+}
+
+/// The largest step any vertex takes over `frames` equal steps of the
+/// angles from `from` to `to`, with the hand's current options.
+pub fn largest_step(h: &mut Hand, from: &Pose, to: &Pose, frames: usize) -> f32 {
+    let mut last: Option<Vec<Vec3>> = None;
+    let mut most = 0.0f32;
+    for k in 0..=frames {
+        let s = k as f32 / frames as f32;
+        let mut p = *from;
+        for (x, (a, b)) in p.iter_mut().zip(from.iter().zip(to)) {
+            *x = a + (b - a) * s;
+        }
+        h.set_angles(&p).unwrap();
+        h.update();
+        if let Some(prev) = &last {
+            most = most.max(largest_move(prev, h.deformed()));
+        }
+        last = Some(h.deformed().to_vec());
+    }
+    most
 }
 
 /// The pipeline's stages added one at a time: sweeps only, + palm

@@ -281,6 +281,16 @@ impl Sweep {
         &self.origins
     }
 
+    /// The length of the polyline through the current key frames'
+    /// origins, metres (at rest: the digit's length from the wrist).
+    #[must_use]
+    pub fn key_length(&self) -> f32 {
+        self.origins
+            .windows(2)
+            .map(|w| (w[1] - w[0]).length())
+            .sum()
+    }
+
     /// The current key frames' orientations.
     #[must_use]
     pub fn key_rotations(&self) -> &[Quat] {

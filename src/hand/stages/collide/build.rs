@@ -96,8 +96,7 @@ impl Collisions {
         for s in sweeps {
             let k = s.digit.index();
             let first = spheres.len();
-            let o = s.key_origins();
-            let length: f32 = o.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+            let length = s.key_length();
             let t0 = start[k];
             let count = (((1.0 - t0) * length / settings.sphere_spacing).ceil() as usize).max(1);
             let mut ts: Vec<(f32, bool)> = (0..=count)

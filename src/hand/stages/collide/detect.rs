@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::{
-    Collisions, Contact, Part, Response, CROSS_FLEX, EASE, MARGIN, MAX_CONTACTS, PALM_CODE,
+    skin, Collisions, Contact, Part, Response, CROSS_FLEX, EASE, MARGIN, MAX_CONTACTS, PALM_CODE,
     PALM_REACH_FLEX,
 };
 use crate::hand::model::dof::Bends;
@@ -20,23 +20,6 @@ impl Collisions {
     /// thumb's MCP and IP) added up, from their anatomical zeros.
     fn curl(bends: &Bends, d: Digit) -> f32 {
         (1..d.joints().len() - 1).map(|k| bends.at(d, k)).sum()
-    }
-
-    /// How much digits `a` and `b` (indices) may touch in this pose, by
-    /// their joint angles alone: two fingers that are not neighbours only
-    /// when one is curled [`CROSS_FLEX`] more than the other, eased in over
-    /// [`EASE`].
-    pub(crate) fn pair_cull(&self, bends: &Bends, a: usize, b: usize) -> f32 {
-        let (a, b) = (a.min(b), a.max(b));
-        if a > 0 && b - a > 1 {
-            let (fa, fb) = (
-                Collisions::curl(bends, Digit::ALL[a]),
-                Collisions::curl(bends, Digit::ALL[b]),
-            );
-            smoothstep(((fa - fb).abs() - CROSS_FLEX) / EASE)
-        } else {
-            1.0
-        }
     }
 
     fn push_contact(&mut self, c: Contact) {
@@ -84,7 +67,11 @@ impl Collisions {
             for b in a + 1..5 {
                 // Culled by the joint angles, eased in over EASE past the
                 // threshold.
-                let cull = self.pair_cull(&posed.bends, a, b);
+                let cull = if a > 0 && b - a > 1 {
+                    smoothstep(((flex[a] - flex[b]).abs() - CROSS_FLEX) / EASE)
+                } else {
+                    1.0
+                };
                 if cull <= 0.0 {
                     continue;
                 }
@@ -93,6 +80,9 @@ impl Collisions {
                     continue;
                 }
                 let (pa, pb) = (Part::Digit(Digit::ALL[a]), Part::Digit(Digit::ALL[b]));
+                // The skin contact resolves the thumb's contacts; the
+                // spheres only report them.
+                let spheres_push = !skin::judged(a, b);
                 for i in self.digit_range[a].0..self.digit_range[a].1 {
                     for j in self.digit_range[b].0..self.digit_range[b].1 {
                         let (ci, cj) = (self.centres[i], self.centres[j]);
@@ -116,9 +106,7 @@ impl Collisions {
                                 b: pb,
                             });
                         }
-                        // The thumb's contacts are resolved on the skin
-                        // (`skin`); the spheres only report them.
-                        if let Some(r) = response.as_deref_mut().filter(|_| a != 0) {
+                        if let Some(r) = response.as_deref_mut().filter(|_| spheres_push) {
                             r.add(i, b, point, n, reach, cull);
                             r.add(j, a, point, -n, reach, cull);
                         }

@@ -2,10 +2,11 @@
 //! part it touches, the overlaps are averaged (weighted by depth) into one
 //! separating plane, and the primitive's skin past that plane is pushed
 //! back along its normal by the same soft floor as folding, fading out with
-//! distance from the contact. Both sides give way. The thumb's contacts with the fingers are left to
-//! [`super::skin`]. Objects are rigid: skin
+//! distance from the contact. Both sides give way. The thumb's contacts
+//! with the fingers are left to [`super::skin`]. Objects are rigid: skin
 //! inside one is pushed out to its surface, vertex by vertex, with a soft
-//! zone of only [`OBJECT_SOFT`], so skin that touches an object stays on it.
+//! zone of only [`OBJECT_SOFT`], so skin that touches an object stays on
+//! it.
 
 use glam::Vec3;
 

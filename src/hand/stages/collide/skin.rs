@@ -26,13 +26,15 @@
 //! forgiven while the vertex stays where it was relative to that digit, and
 //! fades as it slides away from there.
 //!
-//! Continuous in the pose: depths, fades and the cull by the joint angles
-//! are continuous, and the push is the soft floor of folding. Allocates
-//! nothing per update.
+//! Continuous in the pose: each stretch of a sweep between joints places a
+//! point on its own (a point near a bent joint can lie in two stretches'
+//! cross-sections), and their pushes are averaged with the pushes as
+//! weights; unknown bins, the stretches' end planes and the allowance all
+//! fade; the push is the soft floor of folding. Allocates nothing per
+//! update.
 
 use glam::{Mat3, Vec3};
 
-use super::Collisions;
 use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
@@ -72,10 +74,20 @@ const SLACK: f32 = 3.0;
 /// from the curved axis by less than the rest.
 const REACH: f32 = 0.003;
 
-/// Whether the skin contact judges digits `a` and `b` (indices): the
-/// thumb against a finger.
-fn thumb_pair(a: usize, b: usize) -> bool {
+/// Whether the skin contact, rather than the spheres' response, resolves
+/// digits `a` and `b` (indices): the thumb against a finger.
+pub(super) fn judged(a: usize, b: usize) -> bool {
     a != b && (a == 0 || b == 0)
+}
+
+/// The sweep parameter `t` continued past the tip (`t = 1`) by the axial
+/// offset `z` over the sweep's `length`.
+fn extended(t: f32, z: f32, length: f32) -> f32 {
+    if t >= 1.0 - 1e-6 && z > 0.0 {
+        1.0 + z / length
+    } else {
+        t
+    }
 }
 
 /// One digit's rest radius `R(s, θ)` and its current capsules.
@@ -111,20 +123,12 @@ struct Place {
     d: f32,
     /// World direction out from the axis.
     out: Vec3,
-    /// 1, fading to 0 as the point lies past the plane where the map
-    /// starts (it is judged on the first row there).
+    /// 1, fading to 0 as the point lies past either end plane of the
+    /// stretch it was placed in (it belongs to the next one there).
     fade: f32,
 }
 
 impl Map {
-    fn s_of(&self, t: f32, z: f32) -> f32 {
-        if t >= 1.0 - 1e-6 && z > 0.0 {
-            1.0 + z / self.length
-        } else {
-            t
-        }
-    }
-
     /// `(R, known)` at `(s, θ)`, bilinear, wrapping in `θ`.
     fn lookup(&self, s: f32, theta: f32) -> (f32, f32) {
         if s < self.s0 || s > self.s1 {
@@ -192,7 +196,7 @@ impl Map {
             past = past.max((p - o1).dot(z1));
         }
         Some(Place {
-            s: self.s_of(t, z),
+            s: extended(t, z, self.length),
             theta: y.atan2(x),
             d,
             out: (m.x_axis * x + m.y_axis * y) / d,
@@ -264,8 +268,7 @@ impl SkinContact {
             } else {
                 m - 0.15 * (m - c)
             };
-            let o = s.key_origins();
-            let length: f32 = o.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+            let length = s.key_length();
             let mut samples = Vec::new();
             for v in 0..n {
                 if bindings.primary[v] != s.digit {
@@ -279,13 +282,7 @@ impl SkinContact {
                 }
                 owned[k].push(v as u32);
                 let (theta, d) = b.polar();
-                let z = b.local.z;
-                let sv = if b.t() >= 1.0 - 1e-6 && z > 0.0 {
-                    1.0 + z / length
-                } else {
-                    b.t()
-                };
-                samples.push((sv, theta, d));
+                samples.push((extended(b.t(), b.local.z, length), theta, d));
             }
             let mut s1 = samples.iter().map(|x| x.0).fold(s0 + 1e-3, f32::max);
             let mut rows = (((s1 - s0) * length / BIN).ceil() as usize + 1).max(2);
@@ -379,7 +376,7 @@ impl SkinContact {
             for &v in list {
                 let mut row = [(f32::NAN, 0.0, 0.0); 5];
                 for (b, map) in maps.iter().enumerate() {
-                    if !thumb_pair(a, b) {
+                    if !judged(a, b) {
                         continue;
                     }
                     // The deepest of the stretches it lies in.
@@ -414,10 +411,9 @@ impl SkinContact {
         self.moved
     }
 
-    /// Moves both skins of every touching pair of digits to the interface
-    /// between them. `collisions` culls the pairs that cannot touch in this
-    /// pose (as its detection does). Allocates nothing.
-    pub fn apply(&mut self, posed: &Posed, collisions: &Collisions, positions: &mut [Vec3]) {
+    /// Moves both skins of the thumb and each finger it touches to the
+    /// interface between them. Allocates nothing.
+    pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
         for (k, map) in self.maps.iter_mut().enumerate() {
             map.move_to(&posed.sweeps[k].table);
         }
@@ -425,11 +421,7 @@ impl SkinContact {
         let mut row0 = 0;
         for a in 0..5 {
             for b in 0..5 {
-                if !thumb_pair(a, b) {
-                    continue;
-                }
-                let cull = collisions.pair_cull(&posed.bends, a, b);
-                if cull <= 0.0 {
+                if !judged(a, b) {
                     continue;
                 }
                 let map = &self.maps[b];
@@ -478,7 +470,7 @@ impl SkinContact {
                         }
                     }
                     if weight > 0.0 {
-                        self.push[v as usize] += sum * (cull / weight);
+                        self.push[v as usize] += sum / weight;
                     }
                 }
             }
@@ -557,7 +549,7 @@ mod tests {
         let rest = h.rest_mesh().positions.clone();
         let mut c = SkinContact::new(&rest, h.sweeps(), h.bindings());
         let mut p = rest.clone();
-        c.apply(h.posed(), h.collisions(), &mut p);
+        c.apply(h.posed(), &mut p);
         assert_eq!(c.moved(), 0);
         assert_eq!(p, rest);
     }
