@@ -135,7 +135,7 @@ fn every_method_measures_the_fist() {
 }
 
 #[test]
-fn dqs_keeps_a_twisted_limbs_girth_where_lbs_collapses() {
+fn sweeps_and_dqs_keep_a_twisted_limbs_girth_where_lbs_collapses() {
     for (name, mut hand) in both() {
         hand.set_preset("rest").unwrap();
         for (test, bone) in twist_tests() {
@@ -165,11 +165,15 @@ fn dqs_keeps_a_twisted_limbs_girth_where_lbs_collapses() {
             assert!(dqs > 0.95, "{name} {test}: DQS keeps {dqs}");
             // LBS collapses progressively.
             assert!(at(Method::Lbs, 90.0) > lbs);
-            let sweep = at(Method::Sweep, 180.0);
-            assert!(
-                sweep.is_finite() && sweep > lbs,
-                "{name} {test}: sweeps {sweep} vs LBS {lbs}"
-            );
+            // The sweeps keep it at every angle, the half turn included
+            // (the target: 0.95).
+            for deg in (0..=18).map(|k| 10.0 * k as f32) {
+                let sweep = at(Method::Sweep, deg);
+                assert!(
+                    sweep >= 0.95,
+                    "{name} {test}: sweeps keep {sweep} of the radius at {deg}°"
+                );
+            }
         }
     }
 }

@@ -32,7 +32,7 @@
 //! vertex has at least one sweep of weight 1. Weights are normalised to a
 //! convex combination.
 
-use glam::{Mat3, Vec3};
+use glam::{Mat3, Quat, Vec3, Vec3A};
 
 use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
@@ -56,6 +56,10 @@ pub const OWN_FROM: f32 = 0.6;
 
 /// Weights below this are dropped (and the rest renormalised).
 const MIN_WEIGHT: f32 = 1e-3;
+
+/// Relative twist between two sweeps' frames (radians) that blending leaves
+/// as it is (see [`reconstruct`]).
+pub const TWIST_SLACK: f32 = 0.7;
 
 /// One vertex-to-sweep binding.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,6 +100,10 @@ pub struct Bindings {
     pub items: Vec<Binding>,
     /// The digit of each vertex's largest weight.
     pub primary: Vec<Digit>,
+    /// The vertices on a digit that blend a neighbour's sweep, with how
+    /// fully the neighbour's point follows the digit's twist (see
+    /// [`reconstruct`]).
+    pub twist_follow: Vec<(u32, f32)>,
 }
 
 impl Bindings {
@@ -289,6 +297,7 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         offsets: Vec::with_capacity(n + 1),
         items: Vec::with_capacity(n * 2),
         primary: Vec::with_capacity(n),
+        twist_follow: Vec::new(),
     };
     out.offsets.push(0);
     for c in &cands {
@@ -329,21 +338,85 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         }
         out.primary.push(Digit::ALL[primary]);
         out.offsets.push(out.items.len() as u32);
+        // A digit's skin follows its twist fully from its MCP on, not at
+        // all over the palm: from halfway up the metacarpal, more and more.
+        let p = &profiles[primary];
+        let half = 0.5 * (p.t_cmc + p.t_mcp);
+        let follow = ((t(primary) - half) / (p.t_mcp - half).max(1e-6)).clamp(0.0, 1.0);
+        if w.iter().filter(|&&x| x > 0.0).count() > 1 && follow > 0.0 {
+            out.twist_follow
+                .push((out.primary.len() as u32 - 1, follow));
+        }
     }
     out
 }
 
+/// How far a neighbour's point turns for a relative twist `phi` (radians,
+/// in `(−π, π]`) on skin that follows the twist by `follow` (see
+/// [`reconstruct`]). Not at all up to [`TWIST_SLACK`]: bending a digit
+/// against an abducted neighbour makes a small twist of its own, and webs
+/// that blend then stay as plain sums. Beyond it, faster, so that a half
+/// turn is followed whole. Close to a half turn every vertex follows fully,
+/// so that `±π`, one and the same turn, agree.
+fn twist_turn(phi: f32, follow: f32) -> f32 {
+    use std::f32::consts::PI;
+    let a = phi.abs();
+    if a <= TWIST_SLACK {
+        return 0.0;
+    }
+    let whole = 1.0 - falloff((a - 5.0 * PI / 6.0) / (PI / 6.0));
+    let follow = follow + (1.0 - follow) * whole;
+    follow * phi.signum() * (a - TWIST_SLACK) * PI / (PI - TWIST_SLACK)
+}
+
 /// Rebuilds every vertex from the posed sweeps by Eq. (1) and blends:
-/// `V' = Σ wₖ (R(tₖ) localₖ + T(tₖ))`. Allocates nothing.
+/// `V' = Σ wₖ (R(tₖ) localₖ + T(tₖ))`.
+///
+/// A weighted sum of points pulls a twisted digit's skin through its axis
+/// where it still blends a neighbour's sweep (the "candy wrapper" of linear
+/// blend skinning). So on a digit's own skin ([`Bindings::twist_follow`])
+/// each neighbour's point is first turned about the digit's sweep axis
+/// (the line through `T(t)` along it) by the twist the digit's frame has
+/// made about that axis relative to the neighbour's frame since rest. A
+/// bend has no twist about the axis and leaves the sum as it is.
+/// Allocates nothing.
 pub fn reconstruct(bindings: &Bindings, posed: &Posed, out: &mut [Vec3]) {
     let tables = [0, 1, 2, 3, 4].map(|k| &posed.sweeps[k].table);
     for (o, w) in out.iter_mut().zip(bindings.offsets.windows(2)) {
-        let mut acc = glam::Vec3A::ZERO;
+        let mut acc = Vec3A::ZERO;
         for b in &bindings.items[w[0] as usize..w[1] as usize] {
-            let p = tables[b.sweep as usize].point(b.at, b.local.into());
-            acc += p * b.weight;
+            acc += tables[b.sweep as usize].point(b.at, b.local.into()) * b.weight;
         }
         *o = acc.into();
+    }
+    let least = (0.5 * TWIST_SLACK).sin();
+    for &(v, follow) in &bindings.twist_follow {
+        let v = v as usize;
+        let own = bindings.primary[v].index();
+        let items = bindings.of(v);
+        let Some(main) = items.iter().find(|b| b.sweep as usize == own) else {
+            continue;
+        };
+        let table = tables[own];
+        let axis = table.direction(main.at, Vec3A::Z).normalize();
+        let turn = table.turn_at(main.at);
+        for b in items.iter().filter(|b| b.sweep as usize != own) {
+            let other = tables[b.sweep as usize];
+            // The twist part of `turn · turnₖ⁻¹` about `axis`: its half
+            // angle's sine and cosine, up to a common scale.
+            let rel = turn * other.turn_at(b.at).conjugate();
+            let k = rel.w.signum();
+            let (along, w) = (Vec3A::new(rel.x, rel.y, rel.z).dot(axis) * k, rel.w * k);
+            if along.abs() <= least * (along * along + w * w).sqrt() {
+                continue;
+            }
+            let psi = twist_turn(2.0 * along.atan2(w), follow);
+            let (sin, cos) = (0.5 * psi).sin_cos();
+            let q = Quat::from_xyzw(axis.x * sin, axis.y * sin, axis.z * sin, cos);
+            let centre = table.point(main.at, Vec3A::ZERO);
+            let p = other.point(b.at, b.local.into());
+            out[v] += Vec3::from((centre + q.mul_vec3a(p - centre) - p) * b.weight);
+        }
     }
 }
 

@@ -50,6 +50,10 @@ pub struct SweepTable {
     /// The same, in SIMD layout, with the step to the next sample:
     /// `(R, T, R' − R, T' − T)` for Eq. (1) over many vertices.
     pub(crate) simd: Vec<(Mat3A, Vec3A, Mat3A, Vec3A)>,
+    /// How each sample's frame has turned since rest, `R(tᵢ) R₀(tᵢ)⁻¹`, as
+    /// unit quaternions with no sign flip from one sample to the next (for
+    /// blending several sweeps as rigid motions).
+    pub(crate) turn: Vec<Quat>,
 }
 
 impl SweepTable {
@@ -58,6 +62,7 @@ impl SweepTable {
             origin: vec![Vec3::ZERO; SAMPLES],
             rotation: vec![Mat3::IDENTITY; SAMPLES],
             simd: vec![(Mat3A::IDENTITY, Vec3A::ZERO, Mat3A::ZERO, Vec3A::ZERO); SAMPLES],
+            turn: vec![Quat::IDENTITY; SAMPLES],
         }
     }
 
@@ -91,6 +96,16 @@ impl SweepTable {
     pub(crate) fn point(&self, at: SweepPoint, local: Vec3A) -> Vec3A {
         let (r, t, dr, dt) = &self.simd[at.sample as usize];
         *r * local + *t + (*dr * local + *dt) * at.frac
+    }
+
+    /// How the frame at `at` has turned since rest: a quaternion of that
+    /// turn, not normalised (the two samples' around `at`, interpolated).
+    #[inline]
+    #[must_use]
+    pub(crate) fn turn_at(&self, at: SweepPoint) -> Quat {
+        let i = at.sample as usize;
+        let (a, b) = (self.turn[i], self.turn[(i + 1).min(SAMPLES - 1)]);
+        a + (b - a) * at.frac
     }
 
     /// A sweep-frame direction `local` at `at`, in world space (the
@@ -163,6 +178,8 @@ pub struct Sweep {
     pub joint_keys: Vec<usize>,
     /// Where each table sample sits on the curves (fixed parameters).
     samples: Vec<SampleAt>,
+    /// Each sample's rotation at rest, inverted.
+    rest_inverse: Vec<Quat>,
 }
 
 /// A table sample's place on the trajectory (B-spline span and basis) and
@@ -245,6 +262,7 @@ impl Sweep {
             table: SweepTable::new(),
             joint_keys,
             samples: Vec::new(),
+            rest_inverse: vec![Quat::IDENTITY; SAMPLES],
         };
         sweep.samples = (0..SAMPLES)
             .map(|i| {
@@ -259,6 +277,10 @@ impl Sweep {
                 }
             })
             .collect();
+        sweep.tabulate();
+        for (inv, r) in sweep.rest_inverse.iter_mut().zip(&sweep.table.rotation) {
+            *inv = Quat::from_mat3(r).conjugate();
+        }
         sweep.tabulate();
         sweep
     }
@@ -343,6 +365,12 @@ impl Sweep {
                 self.orientation.eval(SweepPoint::t_of_sample(i))
             };
             self.table.rotation[i] = Mat3::from_quat(q);
+            let turn = q * self.rest_inverse[i];
+            self.table.turn[i] = if i > 0 && turn.dot(self.table.turn[i - 1]) < 0.0 {
+                -turn
+            } else {
+                turn
+            };
         }
         self.table.fill_simd();
     }
