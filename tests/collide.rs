@@ -64,13 +64,13 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
     (("default", "fist"), 153),   // measured 147
     (("default", "pinch"), 169),  // measured 163 (the pads now meet)
-    (("default", "ok"), 132),     // measured 126 (the pads now meet)
+    (("default", "ok"), 133),     // measured 127 (the pads now meet)
     (("default", "victory"), 73), // measured 67
     (("default", "ball"), 103),   // measured 97
-    (("webxr", "fist"), 33),      // measured 30
+    (("webxr", "fist"), 20),      // measured 17
     (("webxr", "pinch"), 9),      // measured 9
     (("webxr", "ok"), 21),        // measured 19 (the pads now meet)
-    (("webxr", "victory"), 32),   // measured 29
+    (("webxr", "victory"), 14),   // measured 11
     (("webxr", "ball"), 1),       // measured 0
 ];
 

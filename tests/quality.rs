@@ -125,6 +125,15 @@ fn every_method_measures_the_fist() {
                 "{name} {}: crush {crush}",
                 m.name()
             );
+            // A regression ratchet for the sweeps: measured 1.14 mm (the
+            // default hand at 3,000 vertices) and 0.79 mm (WebXR). The
+            // target, under 1 mm, holds at the default resolution (0.77 mm,
+            // docs/quality.md), not at this coarse one.
+            assert!(
+                m != Method::Sweep || crush < 0.0013,
+                "{name} sweeps: crush {:.2} mm",
+                crush * 1e3
+            );
             let st = edge_stretch(&hand.rest_mesh().positions, hand.deformed(), hand.indices());
             assert!(
                 st.max >= st.p99 && st.p99 >= 1.0 && st.min <= 1.0 && st.min > 0.0,

@@ -4,12 +4,20 @@
 //! parameter `t_J`, whose normal is the sweep's direction there (halfway
 //! between the two bones, since the key frame at a joint is). A vertex bound
 //! to the sweep at `t_V < t_J` belongs below the plane and one at `t_V > t_J`
-//! above it; when bending pushes it to the wrong side it is projected back
-//! onto the plane. The paper does this at the IP, PIP and DIP joints; we do
-//! it at the MCP joints and the thumb's CMC and MCP too, where a fist folds
-//! skin as well.
+//! above it; when bending pushes it to the wrong side it is brought back to
+//! the plane. The paper does this at the IP, PIP and DIP joints; we do it at
+//! the MCP joints and the thumb's CMC and MCP too, where a fist folds skin
+//! as well.
 //!
-//! Two departures keep the band smooth and the two sides apart:
+//! Three departures keep the flesh, the band smooth and the two sides apart:
+//! - the paper projects along the plane's normal, which at a bent joint
+//!   points partly into the bone and so thins the flesh under it (2.4–2.8 mm
+//!   under the MCPs in a fist). Each side slides back along its own bone
+//!   instead (the bone before the joint toward the wrist, the one after it
+//!   toward the tip), as far as it takes to reach the plane: the skin keeps
+//!   its distance from the bone and bunches beside the crease, as flesh
+//!   does. The slide depends on the height above the plane alone, a shear,
+//!   so it turns no triangle over either;
 //! - the projection is soft ([`soft_floor`]): a vertex approaching the plane
 //!   is slowed over [`SOFT`] before it reaches it, so the skin meets the plane
 //!   tangentially instead of with a kink, and the map along the normal is
@@ -39,6 +47,10 @@ pub const SOFT: f32 = 0.002;
 /// How much of each adjacent bone's length (along the sweep) a joint's band
 /// reaches.
 const BAND: f32 = 0.6;
+
+/// The least cosine between a bone and its joint's plane normal that a
+/// slide along the bone is divided by.
+const MIN_SLIDE: f32 = 0.5;
 
 /// Bend past the rest bend at which the correction is complete, radians.
 const FULL_BEND: f32 = 30.0 * std::f32::consts::PI / 180.0;
@@ -225,12 +237,27 @@ impl Folding {
                 continue;
             }
             let (o, n) = Folding::plane(j, &posed.sweeps);
+            // Each side slides back along its own bone, away from the
+            // joint, rather than straight across the plane: the flesh keeps
+            // its depth under the bone and bunches beside the crease.
+            let b = BONE_START[j.digit.index()] + j.joint;
+            let parent = if j.joint == 0 {
+                self.hand_axis
+            } else {
+                posed.frames[b - 1].y_axis()
+            };
+            // Per unit of push across the plane: the bone's direction over
+            // its cosine with the normal (at most twice the push, at a
+            // joint bent past 120°).
+            let slide = |bone: Vec3| bone * (1.0 / bone.dot(n).max(MIN_SLIDE));
+            let (below, above) = (-slide(parent), slide(posed.frames[b].y_axis()));
             for fv in &self.items[j.start as usize..j.end as usize] {
                 let p = &mut positions[fv.vertex as usize];
                 // Its own side of the plane is outside.
                 let push = soft_push(fv.side * (*p - o).dot(n));
                 if push > 0.0 {
-                    *p += n * (fv.side * push * strength * fv.weight);
+                    let u = if fv.side < 0.0 { below } else { above };
+                    *p += u * (push * strength * fv.weight);
                     moved += 1;
                 }
             }
