@@ -19,10 +19,10 @@ use sweephand::quality::{edge_stretch, twist_tests, PalmFlesh, Regions, TwistGau
 /// by more than [`RATCHET_VOLUME_MARGIN`].
 #[rustfmt::skip]
 const RATCHET_FIST_VOLUME: [(&str, Method, [f64; 16]); 6] = [
-    ("default", Method::Sweep, [0.9890, 0.9702, 0.9859, 0.9564, 0.9586, 0.9846, 0.9723, 0.9742, 0.9860, 0.9725, 0.9756, 0.9834, 0.9672, 0.9800, 0.9947, 0.9892]),
+    ("default", Method::Sweep, [1.0001, 1.0002, 1.0004, 1.0029, 1.0026, 1.0006, 1.0008, 1.0006, 1.0002, 1.0008, 1.0008, 1.0006, 1.0014, 1.0012, 1.0003, 1.0010]),
     ("default", Method::Lbs,   [1.0147, 1.0060, 0.9900, 0.9895, 1.0008, 0.9943, 0.9865, 1.0123, 1.0191, 0.9779, 0.9942, 0.9919, 0.9790, 0.9728, 0.9694, 0.9510]),
     ("default", Method::Dqs,   [0.9947, 1.0061, 0.9958, 0.9903, 1.0100, 0.9972, 0.9801, 1.0139, 1.0061, 0.9921, 0.9920, 0.9958, 0.9796, 0.9738, 0.9793, 0.9738]),
-    ("webxr",   Method::Sweep, [0.9992, 0.9996, 0.9775, 0.9639, 0.9543, 0.9748, 0.9572, 0.9754, 0.9644, 0.9583, 0.9852, 0.9765, 0.9606, 0.9723, 0.9944, 0.9868]),
+    ("webxr",   Method::Sweep, [1.0000, 1.0000, 1.0027, 1.0014, 1.0053, 1.0057, 1.0069, 1.0043, 1.0055, 1.0058, 1.0015, 1.0034, 1.0042, 1.0024, 1.0001, 0.9998]),
     ("webxr",   Method::Lbs,   [0.9919, 0.9998, 0.8584, 1.0221, 0.9547, 0.9465, 0.8815, 0.9437, 0.9953, 0.9775, 0.9344, 0.9062, 0.9170, 0.9646, 0.9602, 0.9234]),
     ("webxr",   Method::Dqs,   [1.0064, 0.9995, 0.9307, 1.0355, 0.9730, 1.0019, 0.8943, 0.9670, 1.0249, 0.9916, 0.9403, 0.9849, 0.9269, 0.9956, 0.9661, 0.9576]),
 ];
@@ -139,6 +139,44 @@ fn every_method_measures_the_fist() {
                 st.max >= st.p99 && st.p99 >= 1.0 && st.min <= 1.0 && st.min > 0.0,
                 "{st:?}"
             );
+        }
+    }
+}
+
+/// The target: at every preset and holding a ball, every digit segment
+/// within [0.97, 1.03] of its rest volume and the whole hand within
+/// [0.98, 1.02], on the right and left default hands and the WebXR hand.
+#[test]
+fn the_sweeps_keep_every_segments_volume() {
+    let mut all = both();
+    all.push((
+        "default left",
+        Hand::default_hand(Side::Left, 3000).unwrap(),
+    ));
+    for (name, mut hand) in all {
+        let r = Regions::new(&hand);
+        let palm = r.regions.iter().position(|g| g.name == "palm").unwrap();
+        let mut poses: Vec<&str> = Hand::preset_names()[1..].to_vec();
+        poses.push("grasp");
+        for pose in poses {
+            let ball = hands::pose(&mut hand, pose);
+            hand.update();
+            let ratios = r.ratios(hand.deformed());
+            for (g, ratio) in r.regions[..palm].iter().zip(&ratios) {
+                assert!(
+                    (0.97..=1.03).contains(ratio),
+                    "{name} {pose} {}: volume ratio {ratio:.4}",
+                    g.name
+                );
+            }
+            let whole = ratios[ratios.len() - 1];
+            assert!(
+                (0.98..=1.02).contains(&whole),
+                "{name} {pose}: the hand's volume ratio {whole:.4}"
+            );
+            if let Some(id) = ball {
+                hand.remove_object(id).unwrap();
+            }
         }
     }
 }

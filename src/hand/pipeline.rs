@@ -226,7 +226,8 @@ impl Pipeline {
 
     /// Deforms the skin to `posed`: Eq. (1) and blending → palm surface and
     /// Eq. (2) → folding → collisions → the flesh's volume (then folding and
-    /// the response once more, so the bulges stay clear) → normals, or a
+    /// the response once more, so the bulges stay clear, and a last volume
+    /// step) → normals, or a
     /// skinning baseline.
     /// Allocates nothing.
     pub fn run(&mut self, rest_mesh: &Mesh, posed: &Posed) {
@@ -275,6 +276,9 @@ impl Pipeline {
                     .apply_within(&self.collisions, &mut self.deformed, BULGE_SOFT);
                 self.skin.apply(posed, &mut self.deformed);
             }
+            // Those passes take back some of the flesh given (a bulge beside a
+            // crease crosses its plane again): one more step gives it back.
+            self.flesh.settle(&mut self.deformed);
         }
     }
 

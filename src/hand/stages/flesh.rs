@@ -37,7 +37,10 @@
 //! beside the crease or the contact patch. [`STEPS`] Newton steps (the
 //! system built at the first) bring every piece within a tenth of a percent
 //! of its rest volume. The pipeline then runs folding and the response once
-//! more, the response with a narrow soft zone ([`BULGE_SOFT`]).
+//! more, the response with a narrow soft zone ([`BULGE_SOFT`]), and, since
+//! they take a few percent back where a bulge crosses a crease's plane
+//! again, one last step with the same model ([`Flesh::settle`]): every
+//! segment ends within half a percent of its rest volume.
 
 use glam::{Vec3, Vec3A};
 
@@ -305,9 +308,20 @@ impl Flesh {
             let pushed = (positions[v] - self.before[v]).length_squared();
             self.free[v] = 1.0 - smoothstep(pushed / (PRESSED * PRESSED));
         }
+        self.steps(positions, STEPS, true);
+    }
+
+    /// One more Newton step with the model of the last [`Flesh::apply`],
+    /// after folding and the response have run again. Allocates nothing.
+    pub fn settle(&mut self, positions: &mut [Vec3]) {
+        self.steps(positions, 1, false);
+    }
+
+    /// `steps` Newton steps, the first building the model when `build`.
+    fn steps(&mut self, positions: &mut [Vec3], steps: usize, build: bool) {
         let m = self.rest.len();
-        for step in 0..STEPS {
-            if step == 0 {
+        for step in 0..steps {
+            if step == 0 && build {
                 // The linear model: a move `s_j` of piece j's shares
                 // changes piece k's volume by `M_kj s_j`. The gradient
                 // changes little over the steps: the model is built once.
