@@ -32,9 +32,18 @@ function metrics() {
   return JSON.parse(r.stdout);
 }
 
+// Close-ups where skin meets skin: the pose, the joints the view centres on
+// (WebXR names), and the view (yaw, pitch, zoom; see Viewer.setView).
+const CLOSE_UPS = [
+  { name: 'fist-tips', title: 'fist: the pressed fingertips', pose: 'fist', joints: ['index-finger-tip', 'middle-finger-tip'], view: [0.5, -0.6, 0.4] },
+  { name: 'pinch-pads', title: 'pinch: the pads', pose: 'pinch', joints: ['thumb-tip', 'index-finger-tip'], view: [1.4, 0.1, 0.3] },
+  { name: 'pinch-web', title: 'pinch: the thumb web', pose: 'pinch', joints: ['thumb-phalanx-proximal', 'index-finger-metacarpal'], view: [0.3, 0.2, 0.45] },
+  { name: 'grasp-tips', title: 'grasp: thumb and index on the ball', pose: 'grasp', joints: ['thumb-tip', 'index-finger-tip'], view: [1.2, 0.2, 0.45] },
+];
+
 async function renders(data) {
   const { chromium } = await import('playwright-core');
-  const { CHROMIUM, CHROMIUM_ARGS } = await import('../tests/browser/harness.mjs');
+  const { CHROMIUM, CHROMIUM_ARGS, settle: settled } = await import('../tests/browser/harness.mjs');
   mkdirSync(SHOTS, { recursive: true });
   const server = await startServer({ port: 0 });
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
@@ -76,6 +85,7 @@ async function renders(data) {
             [pose, m],
           );
           await page.waitForFunction((n) => window.__sweephand.frames > n, before, { timeout: 20_000 });
+          await settled(page);
           const file = `${hand.name}-${pose}-${m}.png`;
           const box = await page.locator('#view').boundingBox();
           // The middle of the view, where the hand is.
@@ -84,7 +94,39 @@ async function renders(data) {
           files[`${hand.name}/${pose}/${m}`] = `quality/${file}`;
         }
       }
-      await page.evaluate(() => window.__sweephand.viewer.setBall(false));
+      for (const c of CLOSE_UPS) {
+        for (const m of hand.methods.map((x) => x.method)) {
+          const before = await page.evaluate(() => window.__sweephand.frames);
+          await page.evaluate(
+            ([c, m]) => {
+              const s = window.__sweephand;
+              s.setMethod(m);
+              s.viewer.setBall(false);
+              if (c.pose === 'grasp') {
+                s.viewer.setPreset('flat', 0);
+                s.viewer.setBall(true);
+              } else {
+                s.viewer.setPreset(c.pose, 0);
+              }
+              s.viewer.setView(...c.view);
+            },
+            [c, m],
+          );
+          // Centre on the joints where the pose ends, not where it starts.
+          await settled(page);
+          await page.evaluate((joints) => window.__sweephand.viewer.focus(joints), c.joints);
+          await page.waitForFunction((n) => window.__sweephand.frames > n, before, { timeout: 20_000 });
+          const file = `${hand.name}-${c.name}-${m}.png`;
+          const box = await page.locator('#view').boundingBox();
+          const clip = { x: box.x + box.width * 0.25, y: box.y, width: box.width * 0.5, height: box.height };
+          await page.screenshot({ path: join(SHOTS, file), clip });
+          files[`${hand.name}/${c.name}/${m}`] = `quality/${file}`;
+        }
+      }
+      await page.evaluate(() => {
+        window.__sweephand.viewer.setBall(false);
+        window.__sweephand.viewer.focus([]);
+      });
     }
     if (problems.length) throw new Error(`the page reported errors: ${problems.join('; ')}`);
   } finally {
@@ -233,6 +275,11 @@ function report(data, files) {
           return `![${pose}, ${m.method}](${files[`${hand.name}/${pose}/${m.method}`]})<br>segments ${f2(s.lo)}–${f2(s.hi)} · ${p.pairs} pairs · crush ${f2(p.crushMm)} mm`;
         };
         push(`| ${pose} | ${hand.methods.map(cell).join(' | ')} |`);
+      }
+      push('', '### Close-ups', '', `| where | ${hand.methods.map((m) => METHOD_NAMES[m.method]).join(' | ')} |`, `| --- | ${hand.methods.map(() => '---').join(' | ')} |`);
+      for (const c of CLOSE_UPS) {
+        const cell = (m) => `![${c.name}, ${m.method}](${files[`${hand.name}/${c.name}/${m.method}`]})`;
+        push(`| ${c.title} | ${hand.methods.map(cell).join(' | ')} |`);
       }
       push('');
     }

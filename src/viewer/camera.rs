@@ -177,6 +177,14 @@ impl Camera {
         self.pan = self.pan.clamp_length_max(self.radius * 3.0);
     }
 
+    /// Looks at `point` (display frame) instead of the framed centre, as
+    /// far as a pan may go (3 radii); keeps the turn and the zoom.
+    pub fn look_at_point(&mut self, point: Vec3) {
+        if point.is_finite() {
+            self.pan = (point - self.center).clamp_length_max(self.radius * 3.0);
+        }
+    }
+
     fn distance(&self, aspect: f32) -> f32 {
         let fit_y = self.radius / (FOV_Y * 0.5).sin();
         let fov_x = 2.0 * ((FOV_Y * 0.5).tan() * aspect.max(1e-3)).atan();
@@ -329,6 +337,24 @@ mod tests {
             (after - before - Vec2::new(30.0, -20.0)).length() < 1.0,
             "{before} → {after}"
         );
+    }
+
+    #[test]
+    fn looking_at_a_point_puts_it_in_the_middle_of_the_view() {
+        let mut c = framed();
+        c.orbit(0.4, 0.2);
+        c.zoom_by(0.4);
+        let size = Vec2::new(800.0, 500.0);
+        let p = Vec3::new(0.02, 0.15, -0.01);
+        c.look_at_point(p);
+        let px = c.view(size).project(p).unwrap().0;
+        assert!((px - size * 0.5).length() < 0.5, "{px}");
+        // Not beyond three radii, and a NaN changes nothing.
+        c.look_at_point(Vec3::new(10.0, 0.0, 0.0));
+        assert!(c.pan.length() <= c.framed().1 * 3.0 + 1e-6);
+        let before = c.pan;
+        c.look_at_point(Vec3::NAN);
+        assert_eq!(c.pan, before);
     }
 
     #[test]

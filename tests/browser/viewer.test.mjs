@@ -459,6 +459,39 @@ test('orbit, zoom and reset view move the camera, not the hand', { timeout: 60_0
   assertNoProblems();
 });
 
+test('focus centres the view on joints; an unknown joint throws and changes nothing', { timeout: 30_000 }, async () => {
+  await clickPreset('pinch');
+  await settle();
+  const r = await page.evaluate(() => {
+    const v = window.__sweephand.viewer;
+    v.resetView();
+    v.setOverlay('handles', true);
+    v.setView(0.8, 0.2, 0.5);
+    v.focus(['index-finger-phalanx-distal']);
+    const at = v.handlePosition('index.dip');
+    const view = v.view;
+    let message = '';
+    try {
+      v.focus(['index-finger-nail']);
+    } catch (e) {
+      message = e.message;
+    }
+    const still = v.handlePosition('index.dip');
+    v.focus([]);
+    const back = v.handlePosition('index.dip');
+    return { at, still, back, view, message, size: [v.canvas?.clientWidth, v.canvas?.clientHeight] };
+  });
+  const box = await page.locator('#view').boundingBox();
+  const [w, h] = [box.width, box.height];
+  assert.ok(r.at && Math.hypot(r.at[0] - w / 2, r.at[1] - h / 2) < 2, `focused: ${r.at} in ${w}×${h}`);
+  assert.ok(Math.abs(r.view.zoom - 0.5) < 1e-6 && Math.abs(r.view.yaw - 0.8) < 1e-6, `focus kept the view: ${JSON.stringify(r.view)}`);
+  assert.match(r.message, /unknown joint "index-finger-nail"/);
+  assert.deepEqual(r.still, r.at, 'a refused focus moved the camera');
+  assert.ok(!r.back || Math.hypot(r.back[0] - r.at[0], r.back[1] - r.at[1]) > 5, 'focus([]) did not go back to the framed centre');
+  await page.evaluate(() => window.__sweephand.viewer.resetView());
+  assertNoProblems();
+});
+
 test('the skeleton, sweeps and palm-surface overlays draw, and go away', { timeout: 60_000 }, async () => {
   await clickPreset('relaxed');
   await grab('plain');

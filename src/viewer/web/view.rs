@@ -5,6 +5,7 @@ use wasm_bindgen::prelude::*;
 
 use super::{bool_arg, js_error, unknown_overlay, Viewer};
 use crate::api::string_arg;
+use crate::hand::JointId;
 use crate::viewer::pose::handles;
 use crate::viewer::scene::OVERLAY_NAMES;
 
@@ -78,6 +79,41 @@ impl Viewer {
             s.camera.orbit(0.0, pitch as f32);
             s.camera.zoom = 1.0;
             s.camera.zoom_by(zoom as f32);
+            s.draw_dirty = true;
+        });
+        Ok(())
+    }
+
+    /// Centres the view on the joints named (WebXR names, as
+    /// `Hand.jointNames()` gives them: `['thumb-tip', 'index-finger-tip']`
+    /// looks at a pinch), where they are now; an empty list goes back to
+    /// the framed centre. Keeps the turn and the zoom (see `setView`).
+    /// Throws for an unknown name, changing nothing.
+    pub fn focus(&mut self, joints: Vec<String>) -> Result<(), JsValue> {
+        let mut ids = Vec::with_capacity(joints.len());
+        for name in &joints {
+            let id = JointId::ALL
+                .into_iter()
+                .find(|j| j.webxr_name() == name)
+                .ok_or_else(|| {
+                    js_error(&format!("unknown joint {name:?}; see Hand.jointNames()"))
+                })?;
+            ids.push(id);
+        }
+        self.with(|s| {
+            if ids.is_empty() {
+                s.camera.pan = glam::Vec3::ZERO;
+            } else {
+                let hand = s.hand();
+                let at = |j: JointId| {
+                    let k = j.index();
+                    glam::Vec3::from_slice(&hand.joint_positions()[3 * k..3 * k + 3])
+                };
+                let sum: glam::Vec3 = ids.iter().map(|&j| at(j)).sum();
+                let point = s.model.transform_point3(sum / ids.len() as f32);
+                drop(hand);
+                s.camera.look_at_point(point);
+            }
             s.draw_dirty = true;
         });
         Ok(())
