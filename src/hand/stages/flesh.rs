@@ -34,13 +34,13 @@
 //! that gives every piece its rest volume. Skin that folding or the
 //! response moved is where the flesh is pressed: it stays put (its share
 //! fades out over [`PRESSED`] of push), so the volume comes back as a bulge
-//! beside the crease or the contact patch. [`STEPS`] Newton steps (the
-//! system built at the first) bring every piece within a tenth of a percent
-//! of its rest volume. The pipeline then runs folding and the response once
-//! more, the response with a narrow soft zone ([`BULGE_SOFT`]), and, since
-//! they take a few percent back where a bulge crosses a crease's plane
-//! again, one last step with the same model ([`Flesh::settle`]): every
-//! segment ends within half a percent of its rest volume.
+//! beside the crease or the contact patch. A Newton step (the linear model
+//! built from the volume's gradient) brings every piece close to its rest
+//! volume. The pipeline then runs folding and the response once more, the
+//! response with a narrow soft zone ([`BULGE_SOFT`]); they take a few
+//! percent back where a bulge crosses a crease's plane again, so a second
+//! step with the same model follows ([`Flesh::settle`]): every
+//! segment ends within two percent of its rest volume.
 
 use glam::{Vec3, Vec3A};
 
@@ -64,8 +64,9 @@ pub const BULGE_SOFT: f32 = 0.0005;
 /// radial direction.
 const MAX_STEP: f32 = 0.002;
 
-/// Newton steps per update.
-pub const STEPS: usize = 2;
+/// Newton steps of [`Flesh::apply`] (one more follows in
+/// [`Flesh::settle`]).
+pub const STEPS: usize = 1;
 
 /// A boundary edge of a piece, closed by a fan to its loop's centroid.
 #[derive(Debug, Clone, Copy, PartialEq)]
