@@ -51,8 +51,9 @@ pub struct SweepTable {
     /// `(R, T, R' − R, T' − T)` for Eq. (1) over many vertices.
     pub(crate) simd: Vec<(Mat3A, Vec3A, Mat3A, Vec3A)>,
     /// How each sample's frame has turned since rest, `R(tᵢ) R₀(tᵢ)⁻¹`, as
-    /// unit quaternions with no sign flip from one sample to the next (for
-    /// blending several sweeps as rigid motions).
+    /// unit quaternions with no sign flip from one sample to the next (the
+    /// blend turns a neighbour's point with a digit's twist by it; see
+    /// `binding::reconstruct`).
     pub(crate) turn: Vec<Quat>,
 }
 
