@@ -65,62 +65,45 @@ async function renders(data) {
           s.setHand(s.hand.constructor.fromGlb(bytes), 'webxr-generic-hand-right.glb');
         });
       }
+      // One render: the pose (the grasp is the page's ball, held) with
+      // method `m`, seen from `view`, centred on `joints` once the pose has
+      // settled (none: the framed centre); `width`, the share of the view
+      // kept around its middle, where the hand is.
+      const shoot = async (key, { pose, m, view, joints = [], width }) => {
+        await page.evaluate(
+          ([pose, m, view]) => {
+            const s = window.__sweephand;
+            s.setMethod(m);
+            s.viewer.setBall(false);
+            if (pose === 'grasp') {
+              s.viewer.setPreset('flat', 0);
+              s.viewer.setBall(true);
+            } else {
+              s.viewer.setPreset(pose, 0);
+            }
+            s.viewer.setView(...view);
+          },
+          [pose, m, view],
+        );
+        await settled(page);
+        const before = await page.evaluate(() => window.__sweephand.frames);
+        await page.evaluate((joints) => window.__sweephand.viewer.focus(joints), joints);
+        await page.waitForFunction((n) => window.__sweephand.frames > n, before, { timeout: 20_000 });
+        const file = `${key.replaceAll('/', '-')}.png`;
+        const box = await page.locator('#view').boundingBox();
+        const clip = { x: box.x + box.width * (0.5 - width / 2), y: box.y, width: box.width * width, height: box.height };
+        await page.screenshot({ path: join(SHOTS, file), clip });
+        files[key] = `quality/${file}`;
+      };
+      const methods = hand.methods.map((x) => x.method);
       for (const pose of hand.methods[0].poses.map((p) => p.pose)) {
-        for (const m of hand.methods.map((x) => x.method)) {
-          const before = await page.evaluate(() => window.__sweephand.frames);
-          await page.evaluate(
-            ([pose, m]) => {
-              const s = window.__sweephand;
-              s.setMethod(m);
-              // The grasp is the page's ball, held.
-              s.viewer.setBall(false);
-              if (pose === 'grasp') {
-                s.viewer.setPreset('flat', 0);
-                s.viewer.setBall(true);
-              } else {
-                s.viewer.setPreset(pose, 0);
-              }
-              s.viewer.setView(0.45, 0.3, 0.9);
-            },
-            [pose, m],
-          );
-          await page.waitForFunction((n) => window.__sweephand.frames > n, before, { timeout: 20_000 });
-          await settled(page);
-          const file = `${hand.name}-${pose}-${m}.png`;
-          const box = await page.locator('#view').boundingBox();
-          // The middle of the view, where the hand is.
-          const clip = { x: box.x + box.width * 0.27, y: box.y, width: box.width * 0.46, height: box.height };
-          await page.screenshot({ path: join(SHOTS, file), clip });
-          files[`${hand.name}/${pose}/${m}`] = `quality/${file}`;
+        for (const m of methods) {
+          await shoot(`${hand.name}/${pose}/${m}`, { pose, m, view: [0.45, 0.3, 0.9], width: 0.46 });
         }
       }
       for (const c of CLOSE_UPS) {
-        for (const m of hand.methods.map((x) => x.method)) {
-          const before = await page.evaluate(() => window.__sweephand.frames);
-          await page.evaluate(
-            ([c, m]) => {
-              const s = window.__sweephand;
-              s.setMethod(m);
-              s.viewer.setBall(false);
-              if (c.pose === 'grasp') {
-                s.viewer.setPreset('flat', 0);
-                s.viewer.setBall(true);
-              } else {
-                s.viewer.setPreset(c.pose, 0);
-              }
-              s.viewer.setView(...c.view);
-            },
-            [c, m],
-          );
-          // Centre on the joints where the pose ends, not where it starts.
-          await settled(page);
-          await page.evaluate((joints) => window.__sweephand.viewer.focus(joints), c.joints);
-          await page.waitForFunction((n) => window.__sweephand.frames > n, before, { timeout: 20_000 });
-          const file = `${hand.name}-${c.name}-${m}.png`;
-          const box = await page.locator('#view').boundingBox();
-          const clip = { x: box.x + box.width * 0.25, y: box.y, width: box.width * 0.5, height: box.height };
-          await page.screenshot({ path: join(SHOTS, file), clip });
-          files[`${hand.name}/${c.name}/${m}`] = `quality/${file}`;
+        for (const m of methods) {
+          await shoot(`${hand.name}/${c.name}/${m}`, { pose: c.pose, m, view: c.view, joints: c.joints, width: 0.5 });
         }
       }
       await page.evaluate(() => {

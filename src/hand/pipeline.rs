@@ -3,8 +3,8 @@
 //! then the [`Pipeline`] runs the stages on that one value, in order:
 //! Eq. (1) and blending → the palm-control surface and Eq. (2) → folding →
 //! collision detection and response (the thumb on the fingers resolved on
-//! the skin) → the flesh's volume given back (then
-//! folding and the response once more) → normals. Everything that does not
+//! the skin) → the flesh's volume given back (then folding and the response
+//! once more, and a last volume step) → normals. Everything that does not
 //! depend on the pose (bindings, weights, primitives, welding) is built once
 //! with the pipeline, and every buffer an update writes is allocated then.
 
@@ -139,7 +139,7 @@ pub struct Pipeline {
     pub(crate) folding: Folding,
     pub(crate) collisions: Collisions,
     response: Response,
-    skin: SkinContact,
+    pub(crate) skin: SkinContact,
     flesh: Flesh,
     pub(crate) skinning: Skinning,
     weld: WeldMap,
@@ -227,8 +227,7 @@ impl Pipeline {
     /// Deforms the skin to `posed`: Eq. (1) and blending → palm surface and
     /// Eq. (2) → folding → collisions → the flesh's volume (then folding and
     /// the response once more, so the bulges stay clear, and a last volume
-    /// step) → normals, or a
-    /// skinning baseline.
+    /// step) → normals, or a skinning baseline.
     /// Allocates nothing.
     pub fn run(&mut self, rest_mesh: &Mesh, posed: &Posed) {
         if self.method == Method::Sweep {
@@ -278,7 +277,9 @@ impl Pipeline {
             }
             // Those passes take back some of the flesh given (a bulge beside a
             // crease crosses its plane again): one more step gives it back.
-            self.flesh.settle(&mut self.deformed);
+            if self.options.fold_at_joints || self.options.resolve_collisions {
+                self.flesh.settle(&mut self.deformed);
+            }
         }
     }
 

@@ -6,8 +6,9 @@
 //!   to the surface of region `b` (its closest triangle; negative when the
 //!   closest point is inside that triangle's face and the vertex lies
 //!   behind it: a closest point on an edge, at the region's open border
-//!   especially, says nothing about the side). A thumb that presses the index in a pinch
-//!   should meet it within half a millimetre: neither a gap nor an overlap.
+//!   especially, says nothing about the side). A thumb that presses the
+//!   index in a pinch should meet it within half a millimetre: neither a
+//!   gap nor an overlap.
 //! - **Object gaps**: for each digit, the smallest signed distance from its
 //!   skin to the object's surface. A digit meant to hold the object
 //!   touches it when that is within half a millimetre of zero.

@@ -306,21 +306,24 @@ impl<'a> Fitter<'a> {
     /// fully closed. Other angles are kept. Returns the pose.
     pub(crate) fn grasp_pose(&mut self, id: u32, base: Pose) -> Result<Pose, HandError> {
         let shape = self.stages.collisions.object(id)?.shape;
-        // Each digit's skin from its MCP on: the vertices bound mainly to
-        // it there.
+        // Each digit's skin from its MCP on: the vertices the skin contact
+        // says it owns, past its MCP.
         let bindings = &self.stages.bindings;
         let skin_of: Vec<Vec<u32>> = Digit::ALL
             .iter()
             .map(|&d| {
                 let mcp = self.posed.sweeps[d.index()].joint_param(1);
-                (0..bindings.primary.len())
+                self.stages
+                    .skin
+                    .owned(d)
+                    .iter()
+                    .copied()
                     .filter(|&v| {
-                        bindings.primary[v] == d
-                            && bindings.of(v).iter().any(|b| {
-                                b.sweep as usize == d.index() && b.weight > 0.5 && b.t() >= mcp
-                            })
+                        bindings
+                            .of(v as usize)
+                            .iter()
+                            .any(|b| b.sweep as usize == d.index() && b.t() >= mcp)
                     })
-                    .map(|v| v as u32)
                     .collect()
             })
             .collect();

@@ -28,10 +28,10 @@
 //! overlaps are averaged (weighted by depth) into one separating plane, and
 //! the primitive's skin that lies past that plane is pushed back along its
 //! normal by the same soft floor as folding, fading out with distance from
-//! the contact point. Both sides give way, so surfaces flatten against each other. The
-//! thumb's contacts with the fingers are resolved on the skin instead
-//! ([`skin`]): both skins move to one interface between them, so a pinch's
-//! pads meet. Objects are rigid: skin inside an object is pushed out to its
+//! the contact point. Both sides give way, so surfaces flatten against each
+//! other. The thumb's contacts with the fingers are resolved on the skin
+//! instead ([`skin`]): both skins move to one interface between them, so a
+//! pinch's pads meet. Objects are rigid: skin inside an object is pushed out to its
 //! surface, vertex by vertex. Every step is continuous in the pose: a
 //! contact fades in over [`MARGIN`] before the spheres touch, and pairs at
 //! the edge of what is tested (culled by angles, beside a plane's disc) ease

@@ -405,6 +405,14 @@ impl SkinContact {
         }
     }
 
+    /// The vertices `digit` owns: bound mainly to it (weight above one
+    /// half) from just before its MCP (the thumb: a third of the way up its
+    /// metacarpal) to the tip.
+    #[must_use]
+    pub fn owned(&self, digit: Digit) -> &[u32] {
+        &self.owned[digit.index()]
+    }
+
     /// Vertices the last [`SkinContact::apply`] moved.
     #[must_use]
     pub fn moved(&self) -> u32 {
