@@ -227,6 +227,51 @@ fn the_push_limit_eases_in_with_its_overlap() {
     continuous(base().clone(), pose, 3).unwrap();
 }
 
+/// Found by the thumb-in-palm property: the thumb's base drawn deep
+/// across the palm crumples the palm surface under it, and there a tangent
+/// plane's normal swung by 50° for 0.002 rad of thumb CMC flexion, moving a
+/// thumb vertex 7.4 mm. Such planes ease out of the response.
+#[test]
+fn a_crumpled_palm_surface_does_not_swing_the_push() {
+    let fractions = [
+        0.911_758_8,
+        0.875_648_4,
+        0.689_705_9,
+        0.792_594_25,
+        0.590_275_47,
+        0.505_270_5,
+        0.469_985_3,
+        0.405_242_62,
+        0.865_588_37,
+        0.05,
+        0.348_701_98,
+        0.206_835_18,
+        0.515_100_8,
+        0.905_728_7,
+        0.338_978_32,
+        0.351_449_7,
+        0.05,
+        0.553_826,
+        0.05,
+        0.05,
+        0.05,
+        0.05,
+        0.05,
+        0.05,
+    ];
+    let h = base().clone();
+    let pose = pose_of(&h, &fractions);
+    continuous(h, pose, 0).unwrap();
+    // The whole nudge now moves the skin well under the 6 mm the property
+    // allows.
+    let mut h = base().clone();
+    let a = posed(&mut h, &pose);
+    let mut nudged = pose;
+    nudged[0] += 0.002;
+    let step = largest_move(&a, &posed(&mut h, &nudged));
+    assert!(step < 0.002, "a 0.002 rad nudge moved a vertex {step} m");
+}
+
 /// One of the pipeline's options, chosen by `k`, set from `x`.
 fn set_option(h: &mut Hand, k: u8, x: f32) -> Result<(), sweephand::hand::HandError> {
     let (o, s) = (h.options(), h.collision_settings());

@@ -465,15 +465,33 @@ impl Palm {
     /// a precomputed basis.
     #[must_use]
     pub fn point_normal(&self, basis: &SurfaceBasis) -> (Vec3, Vec3) {
+        let (s, n, _) = self.point_normal_area(basis);
+        (s, n)
+    }
+
+    /// [`Palm::point_normal`] and the surface's area element there
+    /// (`|∂S/∂u × ∂S/∂v|`, square metres per unit of `(u, v)`): where it is
+    /// small the surface is crumpled and its normal turns fast.
+    #[must_use]
+    pub fn point_normal_area(&self, basis: &SurfaceBasis) -> (Vec3, Vec3, f32) {
         let (s, su, sv) = self.surface.eval_basis(basis);
-        (s, su.cross(sv).normalize_or_zero() * self.sign)
+        let c = su.cross(sv);
+        (s, c.normalize_or_zero() * self.sign, c.length())
     }
 
     /// The point and outward unit normal of the rest surface at a basis.
     #[must_use]
     pub fn rest_point_normal(&self, basis: &SurfaceBasis) -> (Vec3, Vec3) {
+        let (s, n, _) = self.rest_point_normal_area(basis);
+        (s, n)
+    }
+
+    /// [`Palm::point_normal_area`] on the rest surface.
+    #[must_use]
+    pub fn rest_point_normal_area(&self, basis: &SurfaceBasis) -> (Vec3, Vec3, f32) {
         let (s, su, sv) = self.rest_surface.eval_basis(basis);
-        (s, su.cross(sv).normalize_or_zero() * self.sign)
+        let c = su.cross(sv);
+        (s, c.normalize_or_zero() * self.sign, c.length())
     }
 
     /// The palm vertices with their `(u, v)` on the surface.

@@ -35,6 +35,9 @@ pub(super) struct PlaneSpec {
     pub(super) basis: SurfaceBasis,
     /// Radius of the disc it stands for, metres.
     pub(super) half: f32,
+    /// The surface's area element here at rest (see
+    /// [`Palm::point_normal_area`]).
+    pub(super) area: f32,
 }
 
 /// Compressed lists: `items[offsets[k]..offsets[k + 1]]`.
@@ -183,13 +186,14 @@ impl Collisions {
                 // MCP planes handle.
                 let uv = Vec2::new(PALM_U * i as f32, j as f32) / steps as f32;
                 let basis = surface.basis_at(uv.x, uv.y);
-                let (p, nrm) = palm.rest_point_normal(&basis);
+                let (p, nrm, area) = palm.rest_point_normal_area(&basis);
                 plane_points.push(p);
                 plane_normals.push(nrm);
                 planes.push(PlaneSpec {
                     uv,
                     basis,
                     half: 0.0,
+                    area,
                 });
             }
         }
@@ -266,6 +270,7 @@ impl Collisions {
             sphere_vertices,
             planes,
             plane_points,
+            plane_trust: vec![1.0; plane_normals.len()],
             plane_normals,
             plane_vertices,
             objects: Vec::new(),

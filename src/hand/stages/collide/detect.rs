@@ -5,8 +5,8 @@
 use glam::Vec3;
 
 use super::{
-    skin, Collisions, Contact, Part, Response, CROSS_FLEX, EASE, MARGIN, MAX_CONTACTS, PALM_CODE,
-    PALM_REACH_FLEX,
+    skin, Collisions, Contact, Part, Response, CROSS_FLEX, CRUMPLED, EASE, MARGIN, MAX_CONTACTS,
+    PALM_CODE, PALM_REACH_FLEX,
 };
 use crate::hand::model::dof::Bends;
 use crate::hand::model::skeleton::Digit;
@@ -40,9 +40,11 @@ impl Collisions {
             self.centres[i] = m * sp.local + o;
         }
         for (k, pl) in self.planes.iter().enumerate() {
-            let (p, n) = palm.point_normal(&pl.basis);
+            let (p, n, area) = palm.point_normal_area(&pl.basis);
             self.plane_points[k] = p;
             self.plane_normals[k] = n;
+            let (full, none) = CRUMPLED;
+            self.plane_trust[k] = smoothstep((area / pl.area - none) / (full - none));
         }
         self.contacts.clear();
         self.dropped = 0;
@@ -145,8 +147,10 @@ impl Collisions {
                     // again. A centre behind the plane is eased out from
                     // half a radius in front to half a radius behind: a
                     // sphere sunk that deep lies among planes facing
-                    // different ways, and their mean says little.
+                    // different ways, and their mean says little. A plane
+                    // where the surface crumples eases out too.
                     let fade = cull
+                        * self.plane_trust[k]
                         * (1.0 - smoothstep((lateral - half) / half))
                         * smoothstep((h + 0.5 * r) / r);
                     // Beside its disc, a plane reports a sphere in front of
@@ -156,7 +160,8 @@ impl Collisions {
                     let beside = (lateral - half).max(0.0);
                     let depth = r - allow - h - beside;
                     let point = c - n * (0.5 * (h + r));
-                    if depth > 0.0 && h >= -r && (beside == 0.0 || h >= 0.0) {
+                    let trusted = self.plane_trust[k] > 0.0;
+                    if trusted && depth > 0.0 && h >= -r && (beside == 0.0 || h >= 0.0) {
                         self.push_contact(Contact {
                             position: point,
                             normal: n,

@@ -74,6 +74,14 @@ pub const PALM_REACH_FLEX: f32 = 30.0 * std::f32::consts::PI / 180.0;
 /// bends added up) this much more than the other (radians).
 pub const CROSS_FLEX: f32 = 40.0 * std::f32::consts::PI / 180.0;
 
+/// Where the palm surface's area element has shrunk to this fraction of
+/// its rest value (from the first number down to the second) its tangent
+/// plane eases out of the response: the surface is crumpling there (the
+/// thumb's base drawn deep across the palm folds it), its partial
+/// derivatives turn nearly parallel and the normal swings by tens of
+/// degrees for a tenth of a degree of pose.
+pub const CRUMPLED: (f32, f32) = (0.2, 0.05);
+
 /// The angle over which a pair culled by the joint angles eases back in
 /// (radians).
 const EASE: f32 = 10.0 * std::f32::consts::PI / 180.0;
@@ -100,6 +108,9 @@ pub struct Collisions {
     planes: Vec<PlaneSpec>,
     plane_points: Vec<Vec3>,
     plane_normals: Vec<Vec3>,
+    /// How far each plane's normal can be trusted now (0 … 1): it eases out
+    /// as the surface there crumples (see [`CRUMPLED`]).
+    plane_trust: Vec<f32>,
     plane_vertices: Lists,
     /// The planes at rest (point, normal).
     rest_planes: Vec<(Vec3, Vec3)>,
