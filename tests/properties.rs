@@ -7,6 +7,9 @@
 // tests/wasm.rs).
 #![cfg(not(target_arch = "wasm32"))]
 
+#[path = "common/hands.rs"]
+mod hands;
+
 use std::sync::OnceLock;
 
 use glam::Vec3;
@@ -85,9 +88,11 @@ proptest! {
 
     /// With the collision response the skin can move fast (a thumb sunk
     /// deep in the palm is pushed out along the mean of the palm planes it
-    /// overlaps, and that mean moves as planes ease in and out), so here
-    /// the bound is looser (6 mm; 4.1 mm is the largest seen in 5,000
-    /// cases) and continuity is checked by bisection: halving toward the
+    /// overlaps, and that mean moves as planes ease in and out; the flesh
+    /// bulges beside what was pushed), so here the bound is looser (4 mm;
+    /// over 20,000 cases of this hand the largest move is 1.3 mm, and
+    /// 2.7 mm with the thumb in the palm: `examples/continuity.rs` measures
+    /// it) and continuity is checked by bisection: halving toward the
     /// larger change eight times must leave a small step, where a jump
     /// would stay as large.
     #[test]
@@ -153,7 +158,7 @@ fn nudge(h: &mut Hand, fractions: &[f32], dof: usize) -> Result<(), TestCaseErro
 }
 
 /// Nudges DOF `dof` of `pose` by 0.002 rad: no vertex may move more than
-/// 6 mm, and halving toward the larger change eight times must leave less
+/// 4 mm, and halving toward the larger change eight times must leave less
 /// than 0.1 mm (a jump stays as large however small the step).
 fn continuous(mut h: Hand, pose: [f32; 24], dof: usize) -> Result<(), TestCaseError> {
     let mut at = |x: f32| {
@@ -165,7 +170,7 @@ fn continuous(mut h: Hand, pose: [f32; 24], dof: usize) -> Result<(), TestCaseEr
     let (mut a, mut b) = (at(lo), at(hi));
     let whole = largest_move(&a, &b);
     prop_assert!(
-        whole < 0.006,
+        whole < 0.004,
         "a 0.002 rad nudge of DOF {dof} moved a vertex {whole} m"
     );
     for _ in 0..8 {
@@ -262,7 +267,7 @@ fn a_crumpled_palm_surface_does_not_swing_the_push() {
     let h = base().clone();
     let pose = pose_of(&h, &fractions);
     continuous(h, pose, 0).unwrap();
-    // The whole nudge now moves the skin well under the 6 mm the property
+    // The whole nudge now moves the skin well under the 4 mm the property
     // allows.
     let mut h = base().clone();
     let a = posed(&mut h, &pose);
@@ -270,6 +275,90 @@ fn a_crumpled_palm_surface_does_not_swing_the_push() {
     nudged[0] += 0.002;
     let step = largest_move(&a, &posed(&mut h, &nudged));
     assert!(step < 0.002, "a 0.002 rad nudge moved a vertex {step} m");
+}
+
+/// The largest move of any vertex of `h` when DOF `dof` of `pose`
+/// (angles) is nudged by 0.002 rad.
+fn nudged_move(h: &mut Hand, pose: [f32; 24], dof: &str) -> f32 {
+    let k = Hand::dof_names().position(|n| n == dof).unwrap();
+    let a = posed(h, &pose);
+    let mut nudged = pose;
+    nudged[k] += 0.002;
+    largest_move(&a, &posed(h, &nudged))
+}
+
+/// Found by `examples/continuity.rs` on the WebXR hand: a thumb vertex
+/// drawn to within 0.35 mm of the index's axis, where its angle round the
+/// axis (and so the index's radius looked up there and the way out) swung
+/// for the least move: 4.0 mm for 0.002 rad of index MCP flexion. The skin
+/// contact eases out near the other digit's axis.
+#[test]
+fn skin_deep_in_another_digit_is_not_swung_round_its_axis() {
+    let pose = [
+        0.080_341_1,
+        0.333_843_17,
+        0.441_000_16,
+        0.073_078_066,
+        0.113_505_99,
+        0.512_041_57,
+        1.338_311_6,
+        -0.207_603_84,
+        0.414_069_15,
+        0.833_667_64,
+        1.278_378_2,
+        -0.173_275,
+        1.027_077_1,
+        0.194_782_08,
+        0.168_536_08,
+        1.283_948_4,
+        0.166_588_22,
+        0.657_110_6,
+        0.389_624_27,
+        0.380_618_2,
+        1.321_852_4,
+        0.009_961_009,
+        0.634_912_13,
+        0.429_445_65,
+    ];
+    let step = nudged_move(&mut hands::webxr(), pose, "index.mcp.flex");
+    assert!(step < 0.0006, "a 0.002 rad nudge moved a vertex {step} m");
+}
+
+/// Found by `examples/continuity.rs` on the default hand with the thumb
+/// across the palm: a piece of flesh almost all pressed made the volume
+/// solve nearly singular, and its move swung from +2 mm to −2 mm (a
+/// 7.6 mm step of one vertex for 0.002 rad of thumb CMC flexion). The
+/// solve is damped; the largest step here is now 1.1 mm.
+#[test]
+fn a_pressed_piece_of_flesh_does_not_swing_its_bulge() {
+    let pose = [
+        0.057_887_91,
+        0.552_368_5,
+        -0.038_211_927,
+        -0.027_789_816,
+        0.037_927_613,
+        1.265_380_6,
+        1.179_817,
+        0.171_022_89,
+        0.948_549_45,
+        1.111_922_1,
+        -0.262_741_15,
+        0.203_950_73,
+        0.957_240_4,
+        0.257_779,
+        0.218_496_43,
+        1.000_745_3,
+        0.106_685_13,
+        1.313_761,
+        1.302_275_5,
+        0.249_826_73,
+        0.114_424_59,
+        0.145_716_49,
+        0.618_897_5,
+        0.439_128_9,
+    ];
+    let step = nudged_move(&mut hands::load("default"), pose, "thumb.cmc.flex");
+    assert!(step < 0.0015, "a 0.002 rad nudge moved a vertex {step} m");
 }
 
 /// One of the pipeline's options, chosen by `k`, set from `x`.

@@ -30,8 +30,10 @@
 //! tip beyond it). Piece `j` moves its vertices by `s_j` times their share
 //! of it; the volume's gradient at each vertex (a third of the area vectors
 //! around it) says how much that changes each piece's volume, a small
-//! linear system (as many unknowns as pieces) solved by LU for the `s`
-//! that gives every piece its rest volume. Skin that folding or the
+//! linear system (as many unknowns as pieces) solved for the `s` that
+//! gives every piece its rest volume, in the damped least-squares sense
+//! ([`DAMP`]): a piece whose skin is nearly all pressed gives back what it
+//! can, smoothly, instead of swinging between the bounds of its move. Skin that folding or the
 //! response moved is where the flesh is pressed: it stays put (its share
 //! fades out over [`PRESSED`] of push), so the volume comes back as a bulge
 //! beside the crease or the contact patch. A Newton step (the linear model
@@ -59,6 +61,10 @@ pub const PRESSED: f32 = 0.0008;
 /// ([`crate::hand::stages::fold::SOFT`]), so it moves the skin that crossed
 /// into a contact and not the bulge beside it.
 pub const BULGE_SOFT: f32 = 0.0005;
+
+/// Damping of the volume solve, as a fraction of how much each piece's
+/// own skin, all of it free, changes its volume at rest.
+pub const DAMP: f32 = 0.1;
 
 /// The largest correction of one piece in one step, metres along the
 /// radial direction.
@@ -110,8 +116,11 @@ pub struct Flesh {
     // Scratch.
     centroid: Vec<Vec3A>,
     volume: Vec<f32>,
-    /// The linear model's matrix, factored (pieces × pieces), and its row
-    /// swaps.
+    /// Each piece's damping (see [`DAMP`]), square metres.
+    damp: Vec<f32>,
+    /// The linear model's matrix `M` (pieces × pieces, row-major), and
+    /// `MᵀM` plus the damping squared, factored, with its row swaps.
+    model: Vec<f32>,
     lu: Vec<f32>,
     pivot: Vec<usize>,
     scale: Vec<f32>,
@@ -237,6 +246,8 @@ impl Flesh {
             loops,
             shares,
             volume: vec![0.0; pieces],
+            damp: vec![0.0; pieces],
+            model: vec![0.0; pieces * pieces],
             lu: vec![0.0; pieces * pieces],
             pivot: vec![0; pieces],
             scale: vec![0.0; pieces],
@@ -245,8 +256,21 @@ impl Flesh {
             dir: vec![Vec3A::ZERO; n],
             free: vec![0.0; n],
         };
-        out.measure(rest, false);
+        out.measure(rest, true);
         out.rest.copy_from_slice(&out.volume);
+        // How much moving its own skin out changes a piece's volume at rest
+        // (the model's diagonal with all skin free), scaled.
+        for sh in &out.shares {
+            let v = sh.vertex as usize;
+            let dir = sweeps[sh.sweep as usize].table.direction(sh.at, sh.radial);
+            let g = out.grad[v].dot(dir).max(0.0);
+            let own = sh.own;
+            let w = if sh.a == own { sh.wa } else { 0.0 } + if sh.b == own { sh.wb } else { 0.0 };
+            out.damp[own as usize] += w * g;
+        }
+        for d in &mut out.damp {
+            *d *= DAMP;
+        }
         out
     }
 
@@ -327,20 +351,38 @@ impl Flesh {
                 // changes piece k's volume by `M_kj s_j`. The gradient
                 // changes little over the steps: the model is built once.
                 self.measure(positions, true);
-                self.lu.iter_mut().for_each(|x| *x = 0.0);
+                self.model.iter_mut().for_each(|x| *x = 0.0);
                 for sh in &self.shares {
                     let v = sh.vertex as usize;
                     let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
                     let row = sh.own as usize * m;
-                    self.lu[row + sh.a as usize] += sh.wa * g;
-                    self.lu[row + sh.b as usize] += sh.wb * g;
+                    self.model[row + sh.a as usize] += sh.wa * g;
+                    self.model[row + sh.b as usize] += sh.wb * g;
+                }
+                // Damped least squares: `(MᵀM + D²) s = Mᵀ Δ`. Where a
+                // piece's free skin can hardly change its volume (nearly
+                // all of it pressed), `M` is close to singular and a plain
+                // solve would swing its move from one bound to the other
+                // for the least change of pose; damped, the move eases to
+                // nothing there instead.
+                for i in 0..m {
+                    for j in 0..m {
+                        let mut x = 0.0;
+                        for k in 0..m {
+                            x += self.model[k * m + i] * self.model[k * m + j];
+                        }
+                        self.lu[i * m + j] = x;
+                    }
+                    self.lu[i * m + i] += self.damp[i] * self.damp[i];
                 }
                 factor(&mut self.lu, &mut self.pivot, m);
             } else {
                 self.measure(positions, false);
             }
-            for k in 0..m {
-                self.scale[k] = self.rest[k] - self.volume[k];
+            for i in 0..m {
+                self.scale[i] = (0..m)
+                    .map(|k| self.model[k * m + i] * (self.rest[k] - self.volume[k]))
+                    .sum();
             }
             solve(&self.lu, &self.pivot, &mut self.scale);
             for x in &mut self.scale {

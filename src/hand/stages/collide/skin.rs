@@ -64,6 +64,13 @@ const STEPS: usize = 3;
 /// soft floor's gap: the faces between the vertices stay apart too.
 pub const CLEAR: f32 = 0.0002;
 
+/// A point this close to the other digit's axis (as a fraction of the
+/// digit's radius there) is not pushed out: its angle `θ` round the axis,
+/// the radius looked up there and the way out all turn as fast as `1 / d`
+/// with its move. The digits can only get that deep into each other in
+/// poses past a hand's reach (a thumb drawn through a finger's bone).
+const CORE: f32 = 0.5;
+
 /// How far past its depth (in soft zones) rest overlap is forgiven, so
 /// that the rest pose moves nothing.
 const SLACK: f32 = 3.0;
@@ -466,11 +473,14 @@ impl SkinContact {
                         };
                         let depth = r - pl.d - forgive;
                         // Out to halfway: its height over the interface is
-                        // `−depth / 2`. Eased out where the map is not known
-                        // and past the stretch's ends.
+                        // `−depth / 2`. Eased out where the map is not known,
+                        // past the stretch's ends and near the axis (inside
+                        // [`CORE`] of the radius), where `θ` and the way out
+                        // swing round for the least move of the point.
                         let amount = soft_push_within(-0.5 * depth - CLEAR, SKIN_SOFT)
                             * known.min(1.0)
-                            * pl.fade;
+                            * pl.fade
+                            * smoothstep(pl.d / (CORE * r));
                         if amount > 0.0 {
                             let w = amount * amount;
                             sum += pl.out * (amount * w);
