@@ -32,6 +32,19 @@ function metrics() {
   return JSON.parse(r.stdout);
 }
 
+// How far the skin moves for a 0.002 rad nudge of one angle, at random
+// poses (examples/continuity.rs): its text, as printed.
+function continuity() {
+  console.log('[evaluate] cargo run --release --example continuity -- 1000');
+  const r = spawnSync('cargo', ['run', '--release', '--quiet', '--example', 'continuity', '--', '1000'], {
+    cwd: ROOT,
+    encoding: 'utf8',
+    stdio: ['ignore', 'pipe', 'inherit'],
+  });
+  if (r.status !== 0) throw new Error(`the continuity example failed (exit ${r.status})`);
+  return r.stdout.trimEnd();
+}
+
 // Close-ups where skin meets skin: the pose, the joints the view centres on
 // (WebXR names), and the view (yaw, pitch, zoom; see Viewer.setView).
 const CLOSE_UPS = [
@@ -140,7 +153,7 @@ function segStats(hand, pose) {
   return { lo, hi, loName, hiName, palm: pose.volume[hand.regions.indexOf('palm')], whole: pose.volume[hand.regions.indexOf('hand')] };
 }
 
-function report(data, files) {
+function report(data, files, nudges) {
   const out = [];
   const push = (...l) => out.push(...l);
   push(
@@ -216,6 +229,20 @@ function report(data, files) {
     `Targets for *sweeps*: every segment within [${TARGET.segLo}, ${TARGET.segHi}], the whole hand within [${TARGET.handLo}, ${TARGET.handHi}], ${TARGET.pairs} intersecting pairs, crush under ${TARGET.crushMm} mm, skin at most ${TARGET.sinkMm} mm inside a held object, touching surfaces within ±${TARGET.contactMm} mm (*digits on the ball*: how many meet it that closely; *pinch pads*: the thumb–index gap), twist radius ≥ ${TARGET.twist}.`,
     '',
   );
+  push(
+    '## Continuity',
+    '',
+    'The largest vertex move for a 0.002 rad nudge of one angle, over 1,000 random poses within the limits',
+    '(every DOF at 0.05–0.95 of its range; *thumb in palm*: the thumb\'s CMC and MCP flexion at 0.7–0.95, a nudge of',
+    'one of its four DOFs), every feature on and with folding, the response and the flesh off; and, for the',
+    'worst nudge, what each stage makes of it. Target: no vertex moves more than 0.5 mm.',
+    '`cargo run --release --example continuity`.',
+    '',
+    '```',
+    nudges,
+    '```',
+    '',
+  );
   for (const hand of data.hands) {
     push(`## ${HAND_NAMES[hand.name]} (${hand.vertices.toLocaleString('en')} vertices)`, '');
     push(`Rest flesh under the MCPs: ${hand.palmFleshMm} mm. LBS/DQS weights: ${hand.weightsFromFile ? "the file's own" : 'derived from the sweep binding'}.`, '');
@@ -271,9 +298,10 @@ function report(data, files) {
 }
 
 const data = metrics();
+const nudges = continuity();
 const files = process.argv.includes('--no-renders') ? null : await renders(data);
 if (!existsSync(DOCS)) mkdirSync(DOCS, { recursive: true });
-writeFileSync(join(DOCS, 'quality.md'), report(data, files) + '\n');
+writeFileSync(join(DOCS, 'quality.md'), report(data, files, nudges) + '\n');
 writeFileSync(join(DOCS, 'quality.json'), JSON.stringify(data, null, 1) + '\n');
 console.log(`[evaluate] wrote docs/quality.md${files ? ` and ${Object.keys(files).length} renders in docs/quality/` : ''}`);
 
