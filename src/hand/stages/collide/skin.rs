@@ -29,8 +29,9 @@
 //! Continuous in the pose: each stretch of a sweep between joints places a
 //! point on its own (a point near a bent joint can lie in two stretches'
 //! cross-sections), and their pushes are averaged with the pushes as
-//! weights; unknown bins, the stretches' end planes and the allowance all
-//! fade; the push is the soft floor of folding. Allocates nothing per
+//! weights; unknown bins, the stretches' end planes, the allowance and the
+//! push near the other digit's axis ([`CORE`]) all fade; the push is the
+//! soft floor of folding. Allocates nothing per
 //! update.
 
 use glam::{Mat3, Vec3};
@@ -64,12 +65,13 @@ const STEPS: usize = 3;
 /// soft floor's gap: the faces between the vertices stay apart too.
 pub const CLEAR: f32 = 0.0002;
 
-/// A point this close to the other digit's axis (as a fraction of the
-/// digit's radius there) is not pushed out: its angle `θ` round the axis,
-/// the radius looked up there and the way out all turn as fast as `1 / d`
-/// with its move. The digits can only get that deep into each other in
-/// poses past a hand's reach (a thumb drawn through a finger's bone).
-const CORE: f32 = 0.5;
+/// Within this fraction of the other digit's radius from its axis, a
+/// point's push eases out (to none on the axis): its angle `θ` round the
+/// axis, the radius looked up there and the way out all turn as fast as
+/// `1 / d` with its move. Digits only get more than half a radius into
+/// each other in poses past a hand's reach (a thumb drawn through a
+/// finger's bone); the presets' contacts stay well short of it.
+pub const CORE: f32 = 0.5;
 
 /// How far past its depth (in soft zones) rest overlap is forgiven, so
 /// that the rest pose moves nothing.
