@@ -35,9 +35,8 @@
 //! ([`DAMP`]): a piece whose skin is nearly all pressed gives back what it
 //! can, smoothly, instead of swinging between the bounds of its move.
 //! Skin that folding or the response moved is where the flesh is pressed:
-//! it stays put (its share
-//! fades out over [`PRESSED`] of push), so the volume comes back as a bulge
-//! beside the crease or the contact patch. A Newton step (the linear model
+//! it stays put (its share fades out over [`PRESSED`] of push), so the
+//! volume comes back as a bulge beside the crease or the contact patch. A Newton step (the linear model
 //! built from the volume's gradient) brings every piece close to its rest
 //! volume. The pipeline then runs folding and the response once more, the
 //! response with a narrow soft zone ([`BULGE_SOFT`]); they take a few
