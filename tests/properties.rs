@@ -361,6 +361,46 @@ fn a_pressed_piece_of_flesh_does_not_swing_its_bulge() {
     assert!(step < 0.0015, "a 0.002 rad nudge moved a vertex {step} m");
 }
 
+/// Found by `examples/continuity.rs` on the default hand with the thumb
+/// across the palm: skin at the edge of a contact took no bulge once it
+/// was pushed [`PRESSED`] (0.8 mm), while its piece gave back 2 mm, so a
+/// little more push took several times as much bulge off it (4.1 mm for
+/// 0.002 rad of thumb MCP flexion). A large bulge now fades out over
+/// three quarters of itself in push; the largest step here is 1.0 mm.
+///
+/// [`PRESSED`]: sweephand::hand::stages::flesh::PRESSED
+#[test]
+fn skin_at_the_edge_of_a_contact_loses_its_bulge_gradually() {
+    let pose = [
+        -0.09088105,
+        0.60857743,
+        0.3643514,
+        0.7249222,
+        -0.0826724,
+        0.39567006,
+        0.7703012,
+        0.14396536,
+        1.0180506,
+        0.16049552,
+        1.3770536,
+        -0.14698052,
+        1.030083,
+        1.2418578,
+        0.12044226,
+        0.5672214,
+        -0.06398253,
+        0.45478153,
+        1.2291437,
+        0.031128943,
+        0.97185564,
+        0.3432785,
+        0.7296832,
+        0.8541801,
+    ];
+    let step = nudged_move(&mut hands::load("default"), pose, "thumb.mcp.flex");
+    assert!(step < 0.0015, "a 0.002 rad nudge moved a vertex {step} m");
+}
+
 /// One of the pipeline's options, chosen by `k`, set from `x`.
 fn set_option(h: &mut Hand, k: u8, x: f32) -> Result<(), sweephand::hand::HandError> {
     let (o, s) = (h.options(), h.collision_settings());

@@ -35,8 +35,9 @@
 //! ([`DAMP`]): a piece whose skin is nearly all pressed gives back what it
 //! can, smoothly, instead of swinging between the bounds of its move.
 //! Skin that folding or the response moved is where the flesh is pressed:
-//! it stays put (its share fades out over [`PRESSED`] of push), so the
-//! volume comes back as a bulge beside the crease or the contact patch. A Newton step (the linear model
+//! it stays put (its share fades out over [`PRESSED`] of push, or over
+//! [`WIDEN`] of its move where that is more), so the volume comes back as
+//! a bulge beside the crease or the contact patch. A Newton step (the linear model
 //! built from the volume's gradient) brings every piece close to its rest
 //! volume. The pipeline then runs folding and the response once more, the
 //! response with a narrow soft zone ([`BULGE_SOFT`]); they take a few
@@ -56,6 +57,11 @@ use crate::hand::stages::sweep::{Sweep, SweepPoint};
 /// share of its piece's correction, metres.
 pub const PRESSED: f32 = 0.0008;
 
+/// Where a vertex's share of a large move fades out: over this fraction of
+/// its move in push, when that is more than [`PRESSED`]. A larger one
+/// would bulge skin closer to the contacts (more of it crosses them).
+pub const WIDEN: f32 = 0.75;
+
 /// The soft zone (metres) of the collision response when it runs again
 /// after this stage: narrower than its first pass's
 /// ([`crate::hand::stages::fold::SOFT`]), so it moves the skin that crossed
@@ -69,10 +75,6 @@ pub const DAMP: f32 = 0.1;
 /// The largest correction of one piece in one step, metres along the
 /// radial direction.
 const MAX_STEP: f32 = 0.002;
-
-/// Newton steps of [`Flesh::apply`] (one more follows in
-/// [`Flesh::settle`]).
-pub const STEPS: usize = 1;
 
 /// A boundary edge of a piece, closed by a fan to its loop's centroid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -333,67 +335,86 @@ impl Flesh {
             let pushed = (positions[v] - self.before[v]).length_squared();
             self.free[v] = 1.0 - smoothstep(pushed / (PRESSED * PRESSED));
         }
-        self.steps(positions, STEPS, true);
+        self.measure(positions, true);
+        self.build();
+        self.solve_scale();
+        // Where a piece gives back more than [`PRESSED`], a vertex's share
+        // fades out over [`WIDEN`] of its move in push: over `PRESSED`
+        // alone, a little more push on skin at the edge of a contact would
+        // take several times as much bulge off it.
+        for sh in &self.shares {
+            let v = sh.vertex as usize;
+            let bulge = sh.wa * self.scale[sh.a as usize] + sh.wb * self.scale[sh.b as usize];
+            let width = (WIDEN * bulge.abs()).max(PRESSED);
+            let pushed = (positions[v] - self.before[v]).length_squared();
+            self.free[v] = 1.0 - smoothstep(pushed / (width * width));
+        }
+        self.build();
+        self.solve_scale();
+        self.shift(positions);
     }
 
     /// One more Newton step with the model of the last [`Flesh::apply`],
     /// after folding and the response have run again. Allocates nothing.
     pub fn settle(&mut self, positions: &mut [Vec3]) {
-        self.steps(positions, 1, false);
+        self.measure(positions, false);
+        self.solve_scale();
+        self.shift(positions);
     }
 
-    /// `steps` Newton steps, the first building the model when `build`.
-    fn steps(&mut self, positions: &mut [Vec3], steps: usize, build: bool) {
+    /// The linear model of the last measure's gradient and the current
+    /// free shares: a move `s_j` of piece j's shares changes piece k's
+    /// volume by `M_kj s_j`. The gradient changes little over a step or
+    /// two: [`Flesh::settle`] keeps the model.
+    fn build(&mut self) {
         let m = self.rest.len();
-        for step in 0..steps {
-            if step == 0 && build {
-                // The linear model: a move `s_j` of piece j's shares
-                // changes piece k's volume by `M_kj s_j`. The gradient
-                // changes little over the steps: the model is built once.
-                self.measure(positions, true);
-                self.model.iter_mut().for_each(|x| *x = 0.0);
-                for sh in &self.shares {
-                    let v = sh.vertex as usize;
-                    let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
-                    let row = sh.own as usize * m;
-                    self.model[row + sh.a as usize] += sh.wa * g;
-                    self.model[row + sh.b as usize] += sh.wb * g;
+        self.model.iter_mut().for_each(|x| *x = 0.0);
+        for sh in &self.shares {
+            let v = sh.vertex as usize;
+            let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
+            let row = sh.own as usize * m;
+            self.model[row + sh.a as usize] += sh.wa * g;
+            self.model[row + sh.b as usize] += sh.wb * g;
+        }
+        // Damped least squares: `(MᵀM + D²) s = Mᵀ Δ`. Where a piece's free
+        // skin can hardly change its volume (nearly all of it pressed), `M`
+        // is close to singular and a plain solve would swing its move from
+        // one bound to the other for the least change of pose; damped, the
+        // move eases to nothing there instead.
+        for i in 0..m {
+            for j in 0..m {
+                let mut x = 0.0;
+                for k in 0..m {
+                    x += self.model[k * m + i] * self.model[k * m + j];
                 }
-                // Damped least squares: `(MᵀM + D²) s = Mᵀ Δ`. Where a
-                // piece's free skin can hardly change its volume (nearly
-                // all of it pressed), `M` is close to singular and a plain
-                // solve would swing its move from one bound to the other
-                // for the least change of pose; damped, the move eases to
-                // nothing there instead.
-                for i in 0..m {
-                    for j in 0..m {
-                        let mut x = 0.0;
-                        for k in 0..m {
-                            x += self.model[k * m + i] * self.model[k * m + j];
-                        }
-                        self.lu[i * m + j] = x;
-                    }
-                    self.lu[i * m + i] += self.damp[i] * self.damp[i];
-                }
-                factor(&mut self.lu, &mut self.pivot, m);
-            } else {
-                self.measure(positions, false);
+                self.lu[i * m + j] = x;
             }
-            for i in 0..m {
-                self.scale[i] = (0..m)
-                    .map(|k| self.model[k * m + i] * (self.rest[k] - self.volume[k]))
-                    .sum();
-            }
-            solve(&self.lu, &self.pivot, &mut self.scale);
-            for x in &mut self.scale {
-                *x = x.clamp(-MAX_STEP, MAX_STEP);
-            }
-            for sh in &self.shares {
-                let v = sh.vertex as usize;
-                let step = (sh.wa * self.scale[sh.a as usize] + sh.wb * self.scale[sh.b as usize])
-                    * self.free[v];
-                positions[v] += Vec3::from(self.dir[v] * step);
-            }
+            self.lu[i * m + i] += self.damp[i] * self.damp[i];
+        }
+        factor(&mut self.lu, &mut self.pivot, m);
+    }
+
+    /// Each piece's move (into `self.scale`) for the last measured volumes.
+    fn solve_scale(&mut self) {
+        let m = self.rest.len();
+        for i in 0..m {
+            self.scale[i] = (0..m)
+                .map(|k| self.model[k * m + i] * (self.rest[k] - self.volume[k]))
+                .sum();
+        }
+        solve(&self.lu, &self.pivot, &mut self.scale);
+        for x in &mut self.scale {
+            *x = x.clamp(-MAX_STEP, MAX_STEP);
+        }
+    }
+
+    /// Moves every free vertex by its share of the pieces' moves.
+    fn shift(&self, positions: &mut [Vec3]) {
+        for sh in &self.shares {
+            let v = sh.vertex as usize;
+            let step = (sh.wa * self.scale[sh.a as usize] + sh.wb * self.scale[sh.b as usize])
+                * self.free[v];
+            positions[v] += Vec3::from(self.dir[v] * step);
         }
     }
 }
