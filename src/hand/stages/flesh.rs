@@ -130,6 +130,8 @@ pub struct Flesh {
     grad: Vec<Vec3A>,
     dir: Vec<Vec3A>,
     free: Vec<f32>,
+    /// Each vertex's squared push by folding and the response.
+    pushed: Vec<f32>,
 }
 
 impl Flesh {
@@ -257,6 +259,7 @@ impl Flesh {
             grad: vec![Vec3A::ZERO; n],
             dir: vec![Vec3A::ZERO; n],
             free: vec![0.0; n],
+            pushed: vec![0.0; n],
         };
         out.measure(rest, true);
         out.rest.copy_from_slice(&out.volume);
@@ -333,24 +336,47 @@ impl Flesh {
             self.dir[v] = sweeps[sh.sweep as usize].table.direction(sh.at, sh.radial);
             // Eased by the squared push: no square root per vertex.
             let pushed = (positions[v] - self.before[v]).length_squared();
+            self.pushed[v] = pushed;
             self.free[v] = 1.0 - smoothstep(pushed / (PRESSED * PRESSED));
         }
         self.measure(positions, true);
         self.build();
+        self.factor_model();
         self.solve_scale();
         // Where a piece gives back more than [`PRESSED`], a vertex's share
         // fades out over [`WIDEN`] of its move in push: over `PRESSED`
         // alone, a little more push on skin at the edge of a contact would
         // take several times as much bulge off it.
+        // The model is linear in the shares: only the pushed skin whose
+        // share changes updates it.
+        let m = self.rest.len();
+        let mut changed = false;
         for sh in &self.shares {
             let v = sh.vertex as usize;
+            let pushed = self.pushed[v];
+            if pushed == 0.0 {
+                continue;
+            }
             let bulge = sh.wa * self.scale[sh.a as usize] + sh.wb * self.scale[sh.b as usize];
-            let width = (WIDEN * bulge.abs()).max(PRESSED);
-            let pushed = (positions[v] - self.before[v]).length_squared();
-            self.free[v] = 1.0 - smoothstep(pushed / (width * width));
+            let width = WIDEN * bulge.abs();
+            if width <= PRESSED {
+                continue;
+            }
+            let free = 1.0 - smoothstep(pushed / (width * width));
+            let more = free - self.free[v];
+            if more != 0.0 {
+                let g = self.grad[v].dot(self.dir[v]).max(0.0) * more;
+                let row = sh.own as usize * m;
+                self.model[row + sh.a as usize] += sh.wa * g;
+                self.model[row + sh.b as usize] += sh.wb * g;
+                self.free[v] = free;
+                changed = true;
+            }
         }
-        self.build();
-        self.solve_scale();
+        if changed {
+            self.factor_model();
+            self.solve_scale();
+        }
         self.shift(positions);
     }
 
@@ -376,6 +402,11 @@ impl Flesh {
             self.model[row + sh.a as usize] += sh.wa * g;
             self.model[row + sh.b as usize] += sh.wb * g;
         }
+    }
+
+    /// Factors the damped normal equations of the model.
+    fn factor_model(&mut self) {
+        let m = self.rest.len();
         // Damped least squares: `(MᵀM + D²) s = Mᵀ Δ`. Where a piece's free
         // skin can hardly change its volume (nearly all of it pressed), `M`
         // is close to singular and a plain solve would swing its move from
