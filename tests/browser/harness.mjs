@@ -49,7 +49,19 @@ export async function openPage(path, viewport) {
 
 /** Waits until no animation runs on `page` and no frame has been drawn for 300 ms. */
 export async function settle(page) {
-  const frames = () => page.evaluate(() => window.__sweephand.frames);
+  // Read after two animation frames: a draw the page has asked for (its
+  // frame callback, requested before ours) has then run, however slowly a
+  // busy machine renders, so a quiet interval means nothing is pending. A
+  // page whose frames are throttled answers after 2 s all the same.
+  const frames = () =>
+    page.evaluate(
+      () =>
+        new Promise((done) => {
+          const read = () => done(window.__sweephand.frames);
+          requestAnimationFrame(() => requestAnimationFrame(read));
+          setTimeout(read, 2000);
+        }),
+    );
   await page.waitForFunction(() => !window.__sweephand.viewer.animating, null, { timeout: 10_000 });
   let last = await frames();
   for (;;) {
