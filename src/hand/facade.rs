@@ -426,12 +426,13 @@ impl Hand {
         self.pipeline.collisions.remove_object(id)
     }
 
-    /// Grasps an object: the thumb moves from open toward opposition, then
-    /// each finger's flexions grow together from straight, each stopping
-    /// where its skin (Eq. (1)) first presses half a millimetre into the
-    /// object, a finger also where it presses onto the thumb (a digit that
-    /// reaches neither ends fully closed); other angles are kept. Takes
-    /// effect at the next update.
+    /// Grasps an object: each finger's flexions grow together from
+    /// straight, then the thumb moves from open into opposition, each
+    /// stopping where its skin (Eq. (1)) first presses half a millimetre
+    /// into the object, the thumb also where it presses as far into a
+    /// finger's skin; a thumb that lands on a finger tries wider paths
+    /// round the grip. A digit that reaches nothing ends fully closed;
+    /// other angles are kept. Takes effect at the next update.
     pub fn grasp(&mut self, id: u32) -> Result<(), HandError> {
         self.angles = self.fitter().grasp_pose(id, self.angles)?;
         Ok(())

@@ -180,7 +180,7 @@ impl Pipeline {
             Settings::default(),
         )?;
         let response = Response::new(&collisions, n);
-        let skin = SkinContact::new(&mesh.positions, &rest.sweeps, &bindings);
+        let skin = SkinContact::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
         let flesh = Flesh::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &rest.sweeps, rig, n);
         Ok(Pipeline {

@@ -57,6 +57,21 @@ const THUMB_AXES: [(Joint, Axis); 5] = [
     (Joint::Ip, Axis::Flex),
 ];
 
+/// The thumb's paths onto a held object, `(open, closed)` in degrees of
+/// [`THUMB_AXES`]: in opposition from the front, then wider of the fingers
+/// in two steps, for a grip whose fingers are in the way.
+const THUMB_GRASPS: [([f32; 5], [f32; 5]); 3] = [
+    ([-10.0, 45.0, 10.0, 0.0, 0.0], [5.0, 40.0, 45.0, 50.0, 70.0]),
+    (
+        [-20.0, 55.0, 10.0, 0.0, 0.0],
+        [-5.0, 55.0, 45.0, 45.0, 60.0],
+    ),
+    (
+        [-30.0, 65.0, 10.0, 0.0, 0.0],
+        [-15.0, 65.0, 40.0, 40.0, 50.0],
+    ),
+];
+
 fn thumb_dofs() -> Vec<usize> {
     THUMB_AXES
         .iter()
@@ -297,13 +312,16 @@ impl<'a> Fitter<'a> {
         *base
     }
 
-    /// Closes every digit onto an object, as a hand grasps: the thumb first
-    /// moves from open toward opposition, then each finger's flexions grow
-    /// together from straight to their limits, each stopping where its skin
+    /// Closes every digit onto an object, as a hand grasps: each finger's
+    /// flexions grow together from straight to their limits, then the
+    /// thumb moves from open into opposition, each stopping where its skin
     /// (Eq. (1) alone; the response then puts it on the surface) first
-    /// presses [`GRASP_PRESS`] into the object, a finger also where it
-    /// presses [`PRESS`] onto the thumb. A digit that reaches neither ends
-    /// fully closed. Other angles are kept. Returns the pose.
+    /// presses [`GRASP_PRESS`] into the object, the thumb also where it
+    /// presses as far into a finger's skin. The thumb tries its paths
+    /// ([`THUMB_GRASPS`]) in turn and keeps the first that ends on the
+    /// object rather than on a finger (none: the first). A digit that
+    /// reaches nothing ends fully closed. Other angles are kept. Returns
+    /// the pose.
     pub(crate) fn grasp_pose(&mut self, id: u32, base: Pose) -> Result<Pose, HandError> {
         let shape = self.stages.collisions.object(id)?.shape;
         // Each digit's skin from its MCP on: the vertices the skin contact
@@ -328,10 +346,12 @@ impl<'a> Fitter<'a> {
             })
             .collect();
         let mut skin = vec![Vec3::ZERO; bindings.primary.len()];
-        // How far past pressing the digit is (positive: it presses): its
-        // skin (Eq. (1) alone) [`GRASP_PRESS`] into the object, or a
-        // finger [`PRESS`] onto the thumb, which closed first.
-        let mut depth = |h: &mut Fitter, pose: &Pose, d: Digit| {
+        let mut contact = self.stages.skin.clone();
+        // How far past pressing the digit is (positive: it presses), on the
+        // object and, for the thumb, on the fingers, which closed first:
+        // its skin (Eq. (1) alone) [`GRASP_PRESS`] into either (judged on
+        // the skin, not on the collision spheres, which stand off it).
+        let mut depth = |h: &mut Fitter, pose: &Pose, d: Digit| -> (f32, f32) {
             h.pose_sweeps(pose);
             binding::reconstruct(&h.stages.bindings, &h.posed, &mut skin);
             let sunk = skin_of[d.index()]
@@ -339,45 +359,79 @@ impl<'a> Fitter<'a> {
                 .map(|&v| -shape.distance(skin[v as usize]).0)
                 .fold(f32::NEG_INFINITY, f32::max)
                 - GRASP_PRESS;
-            if d == Digit::Thumb {
-                sunk
+            let fingers: &[Digit] = if d == Digit::Thumb {
+                &Digit::FINGERS
             } else {
-                let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
-                sunk.max(c.depth_between(d, &[Digit::Thumb], sweeps) - PRESS)
-            }
+                &[]
+            };
+            let on_fingers = fingers
+                .iter()
+                .filter_map(|&f| contact.depth_with_thumb(f, &h.posed, &skin))
+                .fold(f32::NEG_INFINITY, f32::max)
+                - GRASP_PRESS;
+            (sunk, on_fingers)
         };
         let mut pose = base;
-        for d in Digit::ALL {
-            // The digit's path: s = 0 open, s = 1 fully closed.
-            let (mut open, mut closed) = (pose, pose);
-            let dofs = if d == Digit::Thumb {
-                open = self.thumb_pose(&pose, [-10.0, 45.0, 10.0, 0.0, 0.0]);
-                closed = self.thumb_pose(&pose, [5.0, 40.0, 45.0, 50.0, 70.0]);
-                thumb_dofs()
+        for d in [
+            Digit::Index,
+            Digit::Middle,
+            Digit::Ring,
+            Digit::Little,
+            Digit::Thumb,
+        ] {
+            // The digit's paths, tried in turn: s = 0 open, s = 1 fully
+            // closed. The thumb comes round the fingers' grip from the
+            // front, or wider, until it lands on the object itself.
+            let paths: Vec<(Pose, Pose, Vec<usize>)> = if d == Digit::Thumb {
+                THUMB_GRASPS
+                    .iter()
+                    .map(|&(o, c)| {
+                        (
+                            self.thumb_pose(&pose, o),
+                            self.thumb_pose(&pose, c),
+                            thumb_dofs(),
+                        )
+                    })
+                    .collect()
             } else {
                 let dofs = flex_dofs(d);
+                let (mut open, mut closed) = (pose, pose);
                 for &i in &dofs {
                     let (lo, hi) = self.limits[i];
                     open[i] = 0.0f32.clamp(lo, hi);
                     closed[i] = hi;
                 }
-                dofs
+                vec![(open, closed, dofs)]
             };
-            let at = |s: f32| {
-                let mut p = pose;
-                for &i in &dofs {
-                    p[i] = open[i] + (closed[i] - open[i]) * s;
+            let mut first = None;
+            for (open, closed, dofs) in &paths {
+                let at = |s: f32| {
+                    let mut p = pose;
+                    for &i in dofs {
+                        p[i] = open[i] + (closed[i] - open[i]) * s;
+                    }
+                    p
+                };
+                let mut presses = |h: &mut Fitter, s: f32| {
+                    let (a, b) = depth(h, &at(s), d);
+                    a.max(b) >= 0.0
+                };
+                let s = if presses(self, 0.0) {
+                    0.0
+                } else if !presses(self, 1.0) {
+                    1.0
+                } else {
+                    first_press(|s| presses(self, s))
+                };
+                let end = at(s);
+                let (on_object, on_fingers) = depth(self, &end, d);
+                first.get_or_insert(end);
+                if on_object >= on_fingers {
+                    first = Some(end);
+                    break;
                 }
-                p
-            };
-            let s = if depth(self, &at(0.0), d) >= 0.0 {
-                0.0
-            } else if depth(self, &at(1.0), d) < 0.0 {
-                1.0
-            } else {
-                first_press(|s| depth(self, &at(s), d) >= 0.0)
-            };
-            pose = at(s);
+            }
+            pose = first.unwrap_or(pose);
         }
         Ok(pose)
     }

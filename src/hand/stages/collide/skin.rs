@@ -17,8 +17,10 @@
 //! (its largest weight, above one half) from just before its MCP (the
 //! thumb: from a third of the way up its metacarpal) to the tip, binned by
 //! `s` (the sweep's `t`, continued past the tip by the axial offset over
-//! the sweep's length) and `θ`; bins no vertex reaches stay unknown, and a
-//! lookup there fades out.
+//! the sweep's length) and `θ`, and between them from the triangles they
+//! span (laid out in `(s, θ)`, `d` interpolated across each), so that a
+//! mesh coarser than the bins fills its map as a fine one does; bins no
+//! owned skin covers stay unknown, and a lookup there fades out.
 //!
 //! **Allowance.** Where the rest mesh already lies inside (or within the
 //! soft zone of) another digit's map (the map's bins, the thenar against
@@ -96,6 +98,64 @@ fn extended(t: f32, z: f32, length: f32) -> f32 {
         1.0 + z / length
     } else {
         t
+    }
+}
+
+/// Adds the skin triangle with corners `(s, θ, d)` to the map bins of
+/// `grid = (s0, s1, rows)` whose centres it covers (in `(s, θ)`, `θ`
+/// unwrapped round the first corner): `d` interpolated there, summed into
+/// `sum` and counted in `count`. A triangle round the axis (past its tip)
+/// or reaching across half a turn is left to its vertices.
+fn raster(
+    corners: [(f32, f32, f32); 3],
+    grid: (f32, f32, usize),
+    sum: &mut [f32],
+    count: &mut [f32],
+) {
+    use std::f32::consts::{PI, TAU};
+    let (s0, s1, rows) = grid;
+    let th0 = corners[0].1;
+    let p = corners.map(|(sv, th, d)| {
+        let th = th0 + (th - th0 + PI).rem_euclid(TAU) - PI;
+        (
+            (sv - s0) / (s1 - s0) * (rows - 1) as f32,
+            th / TAU * SECTORS as f32,
+            d,
+        )
+    });
+    let (ylo, yhi) = (
+        p.iter().map(|c| c.0).fold(f32::INFINITY, f32::min),
+        p.iter().map(|c| c.0).fold(f32::NEG_INFINITY, f32::max),
+    );
+    let (xlo, xhi) = (
+        p.iter().map(|c| c.1).fold(f32::INFINITY, f32::min),
+        p.iter().map(|c| c.1).fold(f32::NEG_INFINITY, f32::max),
+    );
+    if xhi - xlo > 0.5 * SECTORS as f32 || yhi - ylo > rows as f32 {
+        return;
+    }
+    let det = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+    if det.abs() < 1e-9 {
+        return;
+    }
+    let (i0, i1) = (
+        ylo.ceil().max(0.0) as usize,
+        (yhi.floor().max(-1.0) + 1.0) as usize,
+    );
+    for i in i0..i1.min(rows) {
+        let y = i as f32;
+        for jx in (xlo.ceil() as i32)..=(xhi.floor() as i32) {
+            let x = jx as f32;
+            let a = ((p[1].0 - y) * (p[2].1 - x) - (p[2].0 - y) * (p[1].1 - x)) / det;
+            let b = ((p[2].0 - y) * (p[0].1 - x) - (p[0].0 - y) * (p[2].1 - x)) / det;
+            let c = 1.0 - a - b;
+            if a < -1e-4 || b < -1e-4 || c < -1e-4 {
+                continue;
+            }
+            let k = i * SECTORS + jx.rem_euclid(SECTORS as i32) as usize;
+            sum[k] += a * p[0].2 + b * p[1].2 + c * p[2].2;
+            count[k] += 1.0;
+        }
     }
 }
 
@@ -213,6 +273,20 @@ impl Map {
         })
     }
 
+    /// The rest overlap forgiven at `pl` for a vertex that lay at
+    /// `(s_rest, θ_rest)` at rest with `allow` of overlap there: all of it
+    /// within [`STAY`] of that place, fading out over as much again.
+    fn forgiven(&self, pl: &Place, s_rest: f32, th_rest: f32, allow: f32) -> f32 {
+        if allow <= 0.0 {
+            return 0.0;
+        }
+        let ds = (pl.s - s_rest) * self.length;
+        let dth = (pl.theta - th_rest + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU)
+            - std::f32::consts::PI;
+        let slide = (ds * ds + (dth * pl.d).powi(2)).sqrt();
+        allow * (1.0 - smoothstep((slide - STAY) / STAY))
+    }
+
     fn move_to(&mut self, table: &SweepTable) {
         for (k, &(t0, t1, _)) in self.spans.iter().enumerate() {
             let end = |t: f32| {
@@ -263,9 +337,15 @@ pub struct SkinContact {
 }
 
 impl SkinContact {
-    /// The maps and allowances of a hand at rest.
+    /// The maps and allowances of a hand at rest, its skin `rest` with
+    /// triangles `indices`.
     #[must_use]
-    pub fn new(rest: &[Vec3], sweeps: &[Sweep; 5], bindings: &Bindings) -> SkinContact {
+    pub fn new(
+        rest: &[Vec3],
+        indices: &[u32],
+        sweeps: &[Sweep; 5],
+        bindings: &Bindings,
+    ) -> SkinContact {
         let n = rest.len();
         let mut owned: [Vec<u32>; 5] = Default::default();
         let mut maps = Vec::with_capacity(5);
@@ -303,6 +383,35 @@ impl SkinContact {
                 let j = ((x * SECTORS as f32).round() as usize) % SECTORS;
                 sum[i.min(rows - 1) * SECTORS + j] += d;
                 count[i.min(rows - 1) * SECTORS + j] += 1.0;
+            }
+            // Each owned vertex's place in `samples`.
+            let mut sample_of = vec![u32::MAX; n];
+            for (i, &v) in owned[k].iter().enumerate() {
+                sample_of[v as usize] = i as u32;
+            }
+            // The skin between the vertices: each triangle the digit owns
+            // whole, laid out in `(s, θ)`, gives the bin centres it covers
+            // their `d` interpolated across it, so a mesh coarser than the
+            // map leaves no holes in it.
+            let (mut tri_sum, mut tri_count) =
+                (vec![0.0f32; rows * SECTORS], vec![0.0f32; rows * SECTORS]);
+            for tri in indices.chunks_exact(3) {
+                let q = [0, 1, 2].map(|c| sample_of[tri[c] as usize]);
+                if q.contains(&u32::MAX) {
+                    continue;
+                }
+                raster(
+                    q.map(|i| samples[i as usize]),
+                    (s0, s1, rows),
+                    &mut tri_sum,
+                    &mut tri_count,
+                );
+            }
+            for b in 0..rows * SECTORS {
+                if count[b] == 0.0 && tri_count[b] > 0.0 {
+                    sum[b] = tri_sum[b];
+                    count[b] = tri_count[b];
+                }
             }
             let mut radius: Vec<f32> = sum
                 .iter()
@@ -422,6 +531,50 @@ impl SkinContact {
         &self.owned[digit.index()]
     }
 
+    /// How deep (metres) the skins of the thumb and finger `finger` lie
+    /// in each other, judged on the skin as [`SkinContact::apply`] judges
+    /// it (rest overlap forgiven): the deepest of either's `positions`
+    /// inside the other's map, negative for the narrowest gap. `None` when
+    /// no skin of either is within [`REACH`] of the other's capsules. For
+    /// fitting poses, on the sweeps of `posed`.
+    pub fn depth_with_thumb(
+        &mut self,
+        finger: Digit,
+        posed: &Posed,
+        positions: &[Vec3],
+    ) -> Option<f32> {
+        let (t, f) = (Digit::Thumb.index(), finger.index());
+        if !judged(t, f) {
+            return None;
+        }
+        let mut deepest = None::<f32>;
+        for (a, b) in [(t, f), (f, t)] {
+            let map = &mut self.maps[b];
+            map.move_to(&posed.sweeps[b].table);
+            let table = &posed.sweeps[b].table;
+            let row0: usize = self.owned[..a].iter().map(Vec::len).sum();
+            for (i, &v) in self.owned[a].iter().enumerate() {
+                let p = positions[v as usize];
+                if (p - map.bound.0).length_squared() > map.bound.1 {
+                    continue;
+                }
+                let (s_rest, th_rest, allow) = self.rest[row0 + i][b];
+                for k in 0..map.spans.len() {
+                    let Some(pl) = map.place_in(table, p, k) else {
+                        continue;
+                    };
+                    let (r, known) = map.lookup(pl.s, pl.theta);
+                    if known < 0.5 || pl.fade < 0.5 {
+                        continue;
+                    }
+                    let depth = r - pl.d - map.forgiven(&pl, s_rest, th_rest, allow);
+                    deepest = Some(deepest.map_or(depth, |x| x.max(depth)));
+                }
+            }
+        }
+        deepest
+    }
+
     /// Vertices the last [`SkinContact::apply`] moved.
     #[must_use]
     pub fn moved(&self) -> u32 {
@@ -463,17 +616,7 @@ impl SkinContact {
                         if known <= 0.0 {
                             continue;
                         }
-                        let forgive = if allow > 0.0 {
-                            let ds = (pl.s - s_rest) * map.length;
-                            let dth = (pl.theta - th_rest + std::f32::consts::PI)
-                                .rem_euclid(std::f32::consts::TAU)
-                                - std::f32::consts::PI;
-                            let slide = (ds * ds + (dth * pl.d).powi(2)).sqrt();
-                            allow * (1.0 - smoothstep((slide - STAY) / STAY))
-                        } else {
-                            0.0
-                        };
-                        let depth = r - pl.d - forgive;
+                        let depth = r - pl.d - map.forgiven(&pl, s_rest, th_rest, allow);
                         // Out to halfway: its height over the interface is
                         // `−depth / 2`. Eased out where the map is not known,
                         // past the stretch's ends and near the axis (inside
@@ -525,7 +668,7 @@ mod tests {
         for side in [Side::Right, Side::Left] {
             let h = Hand::default_hand(side, 3000).unwrap();
             let rest = &h.rest_mesh().positions;
-            let c = SkinContact::new(rest, h.sweeps(), h.bindings());
+            let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings());
             for (k, map) in c.maps.iter().enumerate() {
                 let mut err: Vec<f32> = Vec::new();
                 for &v in &c.owned[k] {
@@ -559,6 +702,50 @@ mod tests {
         }
     }
 
+    /// On a mesh much coarser than the map (the WebXR hand: 1,360
+    /// vertices, a few millimetres apart) the map is known between the
+    /// vertices too, from the triangles they span: measured, 0.83–0.88 of
+    /// each map's bins (from its vertices and their neighbours alone,
+    /// 0.10–0.22), and it still gives each vertex's own distance back
+    /// (measured: medians within 0.1 mm).
+    #[test]
+    fn a_coarse_meshs_map_is_known_between_its_vertices() {
+        let bytes = std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/fixtures/webxr-generic-hand-right.glb"
+        ))
+        .unwrap();
+        let h = Hand::from_glb(&bytes).unwrap();
+        let rest = &h.rest_mesh().positions;
+        let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings());
+        for (k, map) in c.maps.iter().enumerate() {
+            let known = map.known.iter().sum::<f32>() / map.known.len() as f32;
+            let mut err: Vec<f32> = c.owned[k]
+                .iter()
+                .filter_map(|&v| {
+                    (0..map.spans.len())
+                        .filter_map(|s| map.place_in(&h.sweeps()[k].table, rest[v as usize], s))
+                        .filter(|pl| pl.fade >= 0.5)
+                        .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
+                        .filter(|((_, known), _)| *known >= 0.5)
+                        .map(|((r, _), d)| (r - d).abs())
+                        .reduce(f32::min)
+                })
+                .collect();
+            err.sort_by(f32::total_cmp);
+            println!(
+                "digit {k}: {known:.2} of the bins known, median error {} m",
+                err[err.len() / 2]
+            );
+            assert!(known >= 0.75, "digit {k}: {known} of the map known");
+            assert!(
+                err[err.len() / 2] < 1e-4,
+                "digit {k}: median {} m",
+                err[err.len() / 2]
+            );
+        }
+    }
+
     /// At rest nothing is pushed: every overlap the rest mesh has with
     /// another digit's map is forgiven.
     #[test]
@@ -567,7 +754,7 @@ mod tests {
         h.set_preset("rest").unwrap();
         h.update();
         let rest = h.rest_mesh().positions.clone();
-        let mut c = SkinContact::new(&rest, h.sweeps(), h.bindings());
+        let mut c = SkinContact::new(&rest, h.indices(), h.sweeps(), h.bindings());
         let mut p = rest.clone();
         c.apply(h.posed(), &mut p);
         assert_eq!(c.moved(), 0);
