@@ -63,13 +63,13 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 /// does not reach zero everywhere, and the note says where.
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
     (("default", "fist"), 159),   // measured 153
-    (("default", "pinch"), 169),  // measured 163 (the pads now meet)
+    (("default", "pinch"), 167),  // measured 161 (the pads now meet)
     (("default", "ok"), 134),     // measured 128 (the pads now meet)
     (("default", "victory"), 74), // measured 68
     (("default", "ball"), 105),   // measured 99
     (("webxr", "fist"), 22),      // measured 19
     (("webxr", "pinch"), 9),      // measured 9
-    (("webxr", "ok"), 21),        // measured 19 (the pads now meet)
+    (("webxr", "ok"), 6),         // measured 3 (the pads now meet)
     (("webxr", "victory"), 15),   // measured 12
     (("webxr", "ball"), 1),       // measured 0
 ];
