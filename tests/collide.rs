@@ -306,6 +306,48 @@ fn a_grasped_ball_touches_every_finger_that_closes_on_it() {
     }
 }
 
+/// Balls of other sizes and in other places on the palm are held as a
+/// hand holds them: the thumb and at least three fingers meet the skin
+/// within half a millimetre (measured: the thumb 0.21–0.29 mm on all
+/// eight, three to five fingers). Not yet for a 25 mm ball nearer the
+/// wrist, (0.45, 0.45): the thumb meets it but only two fingers do on
+/// either hand (the index closes past or onto the thumb, 1.5 and 19.6 mm
+/// off), as before the grasp was judged on the skin.
+#[test]
+fn balls_of_other_sizes_and_places_are_held_by_the_thumb_and_three_fingers() {
+    let mut missed = Vec::new();
+    for (name, mut h) in hands() {
+        let gauge = ContactGauge::new(&Regions::new(&h));
+        for radius in [0.035, 0.045] {
+            for (u, v) in [(0.45, 0.45), (0.65, 0.55)] {
+                h.set_preset("flat").unwrap();
+                h.update();
+                let basis = h.palm().surface().basis_at(u, v);
+                let (p, n) = h.palm().point_normal(&basis);
+                let shape = Shape::Sphere {
+                    center: p + n * (radius + 0.004),
+                    radius,
+                };
+                let id = h.add_object(shape).unwrap();
+                h.grasp(id).unwrap();
+                h.update();
+                let gaps = gauge.object_gaps(h.deformed(), &shape).map(|g| g * 1e3);
+                println!("{name} r {radius} at ({u}, {v}): gaps (mm, thumb first) {gaps:.2?}");
+                let meets = |g: f32| (-0.5..=0.5).contains(&g);
+                let held = gaps[1..].iter().filter(|&&g| meets(g)).count();
+                if !meets(gaps[0]) || held < 3 {
+                    missed.push(format!("{name} r {radius} at ({u}, {v}): {gaps:.2?} mm"));
+                }
+                h.remove_object(id).unwrap();
+            }
+        }
+    }
+    assert!(
+        missed.is_empty(),
+        "not held by the thumb and three fingers: {missed:#?}"
+    );
+}
+
 /// The hand laid palm down on a table that is 4 mm too high: the palm and
 /// fingers flatten onto it.
 #[test]

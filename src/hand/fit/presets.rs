@@ -316,12 +316,13 @@ impl<'a> Fitter<'a> {
     /// flexions grow together from straight to their limits, then the
     /// thumb moves from open into opposition, each stopping where its skin
     /// (Eq. (1) alone; the response then puts it on the surface) first
-    /// presses [`GRASP_PRESS`] into the object, the thumb also where it
-    /// presses as far into a finger's skin. The thumb tries its paths
-    /// ([`THUMB_GRASPS`]) in turn and keeps the first that ends on the
-    /// object rather than on a finger (none: the first). A digit that
-    /// reaches nothing ends fully closed. Other angles are kept. Returns
-    /// the pose.
+    /// presses [`GRASP_PRESS`] into the object, or as far into the skin of
+    /// a digit placed before it that it can touch (thumb and finger). The
+    /// thumb tries its paths ([`THUMB_GRASPS`]) in turn and keeps the
+    /// first that ends on the object rather than on a finger (none: the
+    /// first); if none does, the thumb closes first and the fingers after
+    /// it. A digit that reaches nothing ends fully closed. Other angles
+    /// are kept. Returns the pose.
     pub(crate) fn grasp_pose(&mut self, id: u32, base: Pose) -> Result<Pose, HandError> {
         let shape = self.stages.collisions.object(id)?.shape;
         // Each digit's skin from its MCP on: the vertices the skin contact
@@ -347,11 +348,12 @@ impl<'a> Fitter<'a> {
             .collect();
         let mut skin = vec![Vec3::ZERO; bindings.primary.len()];
         let mut contact = self.stages.skin.clone();
-        // How far past pressing the digit is (positive: it presses), on the
-        // object and, for the thumb, on the fingers, which closed first:
-        // its skin (Eq. (1) alone) [`GRASP_PRESS`] into either (judged on
-        // the skin, not on the collision spheres, which stand off it).
-        let mut depth = |h: &mut Fitter, pose: &Pose, d: Digit| -> (f32, f32) {
+        // How far past pressing digit `d` is (positive: it presses), on the
+        // object and on the digits `placed` before it that the skin contact
+        // judges against it (the thumb and a finger): its skin (Eq. (1)
+        // alone) [`GRASP_PRESS`] into either (on the skin, not on the
+        // collision spheres, which stand off it).
+        let mut depth = |h: &mut Fitter, pose: &Pose, d: Digit, placed: &[Digit]| -> (f32, f32) {
             h.pose_sweeps(pose);
             binding::reconstruct(&h.stages.bindings, &h.posed, &mut skin);
             let sunk = skin_of[d.index()]
@@ -359,79 +361,92 @@ impl<'a> Fitter<'a> {
                 .map(|&v| -shape.distance(skin[v as usize]).0)
                 .fold(f32::NEG_INFINITY, f32::max)
                 - GRASP_PRESS;
-            let fingers: &[Digit] = if d == Digit::Thumb {
-                &Digit::FINGERS
-            } else {
-                &[]
-            };
-            let on_fingers = fingers
+            let on_digits = placed
                 .iter()
-                .filter_map(|&f| contact.depth_with_thumb(f, &h.posed, &skin))
+                .filter_map(|&e| match (d, e) {
+                    (Digit::Thumb, Digit::Thumb) => None,
+                    (Digit::Thumb, f) | (f, Digit::Thumb) => {
+                        contact.depth_with_thumb(f, &h.posed, &skin)
+                    }
+                    _ => None,
+                })
                 .fold(f32::NEG_INFINITY, f32::max)
                 - GRASP_PRESS;
-            (sunk, on_fingers)
+            (sunk, on_digits)
         };
-        let mut pose = base;
-        for d in [
+        // Fingers first, then the thumb round their grip; a thumb that
+        // lands on a finger whatever its path closes first instead.
+        const FINGERS_FIRST: [Digit; 5] = [
             Digit::Index,
             Digit::Middle,
             Digit::Ring,
             Digit::Little,
             Digit::Thumb,
-        ] {
-            // The digit's paths, tried in turn: s = 0 open, s = 1 fully
-            // closed. The thumb comes round the fingers' grip from the
-            // front, or wider, until it lands on the object itself.
-            let paths: Vec<(Pose, Pose, Vec<usize>)> = if d == Digit::Thumb {
-                THUMB_GRASPS
-                    .iter()
-                    .map(|&(o, c)| {
-                        (
-                            self.thumb_pose(&pose, o),
-                            self.thumb_pose(&pose, c),
-                            thumb_dofs(),
-                        )
-                    })
-                    .collect()
-            } else {
-                let dofs = flex_dofs(d);
-                let (mut open, mut closed) = (pose, pose);
-                for &i in &dofs {
-                    let (lo, hi) = self.limits[i];
-                    open[i] = 0.0f32.clamp(lo, hi);
-                    closed[i] = hi;
-                }
-                vec![(open, closed, dofs)]
-            };
-            let mut first = None;
-            for (open, closed, dofs) in &paths {
-                let at = |s: f32| {
-                    let mut p = pose;
-                    for &i in dofs {
-                        p[i] = open[i] + (closed[i] - open[i]) * s;
-                    }
-                    p
-                };
-                let mut presses = |h: &mut Fitter, s: f32| {
-                    let (a, b) = depth(h, &at(s), d);
-                    a.max(b) >= 0.0
-                };
-                let s = if presses(self, 0.0) {
-                    0.0
-                } else if !presses(self, 1.0) {
-                    1.0
+        ];
+        let mut pose = base;
+        for order in [FINGERS_FIRST, Digit::ALL] {
+            pose = base;
+            let mut thumb_on_object = false;
+            for (n, &d) in order.iter().enumerate() {
+                let placed = &order[..n];
+                // The digit's paths, tried in turn: s = 0 open, s = 1 fully
+                // closed. The thumb comes from the front, or wider of the
+                // fingers, until it lands on the object itself.
+                let paths: Vec<(Pose, Pose, Vec<usize>)> = if d == Digit::Thumb {
+                    THUMB_GRASPS
+                        .iter()
+                        .map(|&(o, c)| {
+                            (
+                                self.thumb_pose(&pose, o),
+                                self.thumb_pose(&pose, c),
+                                thumb_dofs(),
+                            )
+                        })
+                        .collect()
                 } else {
-                    first_press(|s| presses(self, s))
+                    let dofs = flex_dofs(d);
+                    let (mut open, mut closed) = (pose, pose);
+                    for &i in &dofs {
+                        let (lo, hi) = self.limits[i];
+                        open[i] = 0.0f32.clamp(lo, hi);
+                        closed[i] = hi;
+                    }
+                    vec![(open, closed, dofs)]
                 };
-                let end = at(s);
-                let (on_object, on_fingers) = depth(self, &end, d);
-                first.get_or_insert(end);
-                if on_object >= on_fingers {
-                    first = Some(end);
-                    break;
+                let mut chosen = None;
+                for (open, closed, dofs) in &paths {
+                    let at = |s: f32| {
+                        let mut p = pose;
+                        for &i in dofs {
+                            p[i] = open[i] + (closed[i] - open[i]) * s;
+                        }
+                        p
+                    };
+                    let mut presses = |h: &mut Fitter, s: f32| {
+                        let (a, b) = depth(h, &at(s), d, placed);
+                        a.max(b) >= 0.0
+                    };
+                    let s = if presses(self, 0.0) {
+                        0.0
+                    } else if !presses(self, 1.0) {
+                        1.0
+                    } else {
+                        first_press(|s| presses(self, s))
+                    };
+                    let end = at(s);
+                    let (on_object, on_digits) = depth(self, &end, d, placed);
+                    chosen.get_or_insert(end);
+                    if on_object >= -GRASP_PRESS && on_object >= on_digits {
+                        chosen = Some(end);
+                        thumb_on_object |= d == Digit::Thumb;
+                        break;
+                    }
                 }
+                pose = chosen.unwrap_or(pose);
             }
-            pose = first.unwrap_or(pose);
+            if thumb_on_object {
+                break;
+            }
         }
         Ok(pose)
     }
