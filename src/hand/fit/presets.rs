@@ -361,15 +361,14 @@ impl<'a> Fitter<'a> {
                 .map(|&v| -shape.distance(skin[v as usize]).0)
                 .fold(f32::NEG_INFINITY, f32::max)
                 - GRASP_PRESS;
+            // The finger of each thumb–finger pair among them.
             let on_digits = placed
                 .iter()
-                .filter_map(|&e| match (d, e) {
-                    (Digit::Thumb, Digit::Thumb) => None,
-                    (Digit::Thumb, f) | (f, Digit::Thumb) => {
-                        contact.depth_with_thumb(f, &h.posed, &skin)
-                    }
-                    _ => None,
+                .filter_map(|&e| match d {
+                    Digit::Thumb => Some(e),
+                    _ => (e == Digit::Thumb).then_some(d),
                 })
+                .filter_map(|f| contact.depth_with_thumb(f, &h.posed, &skin))
                 .fold(f32::NEG_INFINITY, f32::max)
                 - GRASP_PRESS;
             (sunk, on_digits)

@@ -101,6 +101,18 @@ struct Share {
     radial: Vec3A,
 }
 
+impl Share {
+    /// Adds this share to the linear model `model` (`m × m`, row-major):
+    /// moving pieces `a` and `b` changes its own piece's volume by `g`
+    /// (the gradient along its direction, times how free it is) times
+    /// their weights.
+    fn add_to(&self, model: &mut [f32], m: usize, g: f32) {
+        let row = self.own as usize * m;
+        model[row + self.a as usize] += self.wa * g;
+        model[row + self.b as usize] += self.wb * g;
+    }
+}
+
 /// The pieces of a hand and the scratch one update uses.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Flesh {
@@ -366,9 +378,7 @@ impl Flesh {
             let more = free - self.free[v];
             if more != 0.0 {
                 let g = self.grad[v].dot(self.dir[v]).max(0.0) * more;
-                let row = sh.own as usize * m;
-                self.model[row + sh.a as usize] += sh.wa * g;
-                self.model[row + sh.b as usize] += sh.wb * g;
+                sh.add_to(&mut self.model, m, g);
                 self.free[v] = free;
                 changed = true;
             }
@@ -398,9 +408,7 @@ impl Flesh {
         for sh in &self.shares {
             let v = sh.vertex as usize;
             let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
-            let row = sh.own as usize * m;
-            self.model[row + sh.a as usize] += sh.wa * g;
-            self.model[row + sh.b as usize] += sh.wb * g;
+            sh.add_to(&mut self.model, m, g);
         }
     }
 

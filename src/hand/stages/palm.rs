@@ -474,7 +474,12 @@ impl Palm {
     /// small the surface is crumpled and its normal turns fast.
     #[must_use]
     pub fn point_normal_area(&self, basis: &SurfaceBasis) -> (Vec3, Vec3, f32) {
-        let (s, su, sv) = self.surface.eval_basis(basis);
+        self.oriented(self.surface.eval_basis(basis))
+    }
+
+    /// A surface point and its partial derivatives as the point, the
+    /// outward unit normal and the area element.
+    fn oriented(&self, (s, su, sv): (Vec3, Vec3, Vec3)) -> (Vec3, Vec3, f32) {
         let c = su.cross(sv);
         (s, c.normalize_or_zero() * self.sign, c.length())
     }
@@ -489,9 +494,7 @@ impl Palm {
     /// [`Palm::point_normal_area`] on the rest surface.
     #[must_use]
     pub fn rest_point_normal_area(&self, basis: &SurfaceBasis) -> (Vec3, Vec3, f32) {
-        let (s, su, sv) = self.rest_surface.eval_basis(basis);
-        let c = su.cross(sv);
-        (s, c.normalize_or_zero() * self.sign, c.length())
+        self.oriented(self.rest_surface.eval_basis(basis))
     }
 
     /// The palm vertices with their `(u, v)` on the surface.

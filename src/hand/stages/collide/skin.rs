@@ -287,6 +287,41 @@ impl Map {
         allow * (1.0 - smoothstep((slide - STAY) / STAY))
     }
 
+    /// Calls `each(place, R, known, depth)` for every stretch of this map,
+    /// posed on `table`, that places `p` where the map is known at all:
+    /// `depth` is how far `p` lies inside the skin there, the rest overlap
+    /// of `rest = (s, θ, allowance)` forgiven.
+    fn depths(
+        &self,
+        table: &SweepTable,
+        p: Vec3,
+        rest: (f32, f32, f32),
+        mut each: impl FnMut(&Place, f32, f32, f32),
+    ) {
+        if (p - self.bound.0).length_squared() > self.bound.1 {
+            return;
+        }
+        let (s_rest, th_rest, allow) = rest;
+        for (k, &(c, r2)) in self.span_bounds.iter().enumerate() {
+            if (p - c).length_squared() > r2 {
+                continue;
+            }
+            let Some(pl) = self.place_in(table, p, k) else {
+                continue;
+            };
+            let (r, known) = self.lookup(pl.s, pl.theta);
+            if known <= 0.0 {
+                continue;
+            }
+            each(
+                &pl,
+                r,
+                known,
+                r - pl.d - self.forgiven(&pl, s_rest, th_rest, allow),
+            );
+        }
+    }
+
     fn move_to(&mut self, table: &SweepTable) {
         for (k, &(t0, t1, _)) in self.spans.iter().enumerate() {
             let end = |t: f32| {
@@ -555,21 +590,11 @@ impl SkinContact {
             let row0: usize = self.owned[..a].iter().map(Vec::len).sum();
             for (i, &v) in self.owned[a].iter().enumerate() {
                 let p = positions[v as usize];
-                if (p - map.bound.0).length_squared() > map.bound.1 {
-                    continue;
-                }
-                let (s_rest, th_rest, allow) = self.rest[row0 + i][b];
-                for k in 0..map.spans.len() {
-                    let Some(pl) = map.place_in(table, p, k) else {
-                        continue;
-                    };
-                    let (r, known) = map.lookup(pl.s, pl.theta);
-                    if known < 0.5 || pl.fade < 0.5 {
-                        continue;
+                map.depths(table, p, self.rest[row0 + i][b], |pl, _, known, depth| {
+                    if known >= 0.5 && pl.fade >= 0.5 {
+                        deepest = Some(deepest.map_or(depth, |x| x.max(depth)));
                     }
-                    let depth = r - pl.d - map.forgiven(&pl, s_rest, th_rest, allow);
-                    deepest = Some(deepest.map_or(depth, |x| x.max(depth)));
-                }
+                });
             }
         }
         deepest
@@ -597,26 +622,11 @@ impl SkinContact {
                 let map = &self.maps[b];
                 let table = &posed.sweeps[b].table;
                 for (i, &v) in self.owned[a].iter().enumerate() {
-                    let p = positions[v as usize];
-                    if (p - map.bound.0).length_squared() > map.bound.1 {
-                        continue;
-                    }
-                    let (s_rest, th_rest, allow) = self.rest[row0 + i][b];
                     // Each stretch's push, averaged with the pushes as
                     // weights (continuous where two stretches meet).
                     let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
-                    for (k, &(c, r2)) in map.span_bounds.iter().enumerate() {
-                        if (p - c).length_squared() > r2 {
-                            continue;
-                        }
-                        let Some(pl) = map.place_in(table, p, k) else {
-                            continue;
-                        };
-                        let (r, known) = map.lookup(pl.s, pl.theta);
-                        if known <= 0.0 {
-                            continue;
-                        }
-                        let depth = r - pl.d - map.forgiven(&pl, s_rest, th_rest, allow);
+                    let p = positions[v as usize];
+                    map.depths(table, p, self.rest[row0 + i][b], |pl, r, known, depth| {
                         // Out to halfway: its height over the interface is
                         // `−depth / 2`. Eased out where the map is not known,
                         // past the stretch's ends and near the axis (inside
@@ -631,7 +641,7 @@ impl SkinContact {
                             sum += pl.out * (amount * w);
                             weight += w;
                         }
-                    }
+                    });
                     if weight > 0.0 {
                         self.push[v as usize] += sum / weight;
                     }
