@@ -68,7 +68,7 @@ fn main() {
                     .unwrap();
                 let list = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon);
                 let pairs = list.len();
-                if std::env::var("PAIRS").is_ok() && label != "dqs" {
+                if std::env::var("PAIRS").is_ok() {
                     let mut by: std::collections::BTreeMap<String, usize> = Default::default();
                     for &(a, b) in &list {
                         let ta = tri_label(&h, a as usize);

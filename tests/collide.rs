@@ -62,14 +62,14 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 /// with a little room, which a change may lower but not exceed. The method
 /// does not reach zero everywhere, and the note says where.
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
-    (("default", "fist"), 159),   // measured 153
-    (("default", "pinch"), 167),  // measured 161 (the pads now meet)
-    (("default", "ok"), 134),     // measured 128 (the pads now meet)
+    (("default", "fist"), 130),   // measured 124
+    (("default", "pinch"), 145),  // measured 139 (the pads now meet)
+    (("default", "ok"), 130),     // measured 124 (the pads now meet)
     (("default", "victory"), 74), // measured 68
-    (("default", "ball"), 105),   // measured 99
+    (("default", "ball"), 103),   // measured 97
     (("webxr", "fist"), 22),      // measured 19
-    (("webxr", "pinch"), 9),      // measured 9
-    (("webxr", "ok"), 6),         // measured 3 (the pads now meet)
+    (("webxr", "pinch"), 9),      // measured 8
+    (("webxr", "ok"), 3),         // measured 0 (the pads now meet)
     (("webxr", "victory"), 15),   // measured 12
     (("webxr", "ball"), 1),       // measured 0
 ];

@@ -14,13 +14,15 @@
 //! belongs to both), so their contacts stay with the spheres' response.
 //!
 //! **Map.** `R(s, θ)` is tabulated at rest from the vertices the digit owns
-//! (its largest weight, above one half) from just before its MCP (the
-//! thumb: from a third of the way up its metacarpal) to the tip, binned by
-//! `s` (the sweep's `t`, continued past the tip by the axial offset over
-//! the sweep's length) and `θ`, and between them from the triangles they
-//! span (laid out in `(s, θ)`, `d` interpolated across each), so that a
-//! mesh coarser than the bins fills its map as a fine one does; bins no
-//! owned skin covers stay unknown, and a lookup there fades out.
+//! (its largest weight, above one half; on a finger's metacarpal, where the
+//! web is bound to both it and the thumb, [`BASE_OWN`]) from halfway along
+//! a finger's metacarpal (the thumb's: a third of the way up) to the tip,
+//! binned by `s` (the sweep's `t`, continued past the tip by the axial
+//! offset over the sweep's length) and `θ`, and between them from the
+//! triangles they span (laid out in `(s, θ)`, `d` interpolated across
+//! each), so that a mesh coarser than the bins fills its map as a fine one
+//! does; bins no owned skin covers stay unknown, and a lookup there fades
+//! out.
 //!
 //! **Allowance.** Where the rest mesh already lies inside (or within the
 //! soft zone of) another digit's map (the map's bins, the thenar against
@@ -74,6 +76,25 @@ pub const CLEAR: f32 = 0.0002;
 /// each other in poses past a hand's reach (a thumb drawn through a
 /// finger's bone); the presets' contacts stay well short of it.
 pub const CORE: f32 = 0.5;
+
+/// A finger's map (and the skin it owns) starts this fraction of its
+/// metacarpal short of its MCP: the thumb's proximal phalanx lies against
+/// the index's metacarpal in a fist, and the response needs both skins
+/// there.
+const MAP_FROM: f32 = 0.5;
+
+/// Before a finger's MCP ([`JUDGE_FROM`]) it owns only skin bound to it by
+/// at least this weight: the web between it and the thumb belongs to both
+/// sweeps, and a map that held it would push the thumb's own skin out of
+/// its web.
+const BASE_OWN: f32 = 0.7;
+
+/// Fitting poses ([`SkinContact::depth_with_thumb`]) judges a finger's
+/// contact with the thumb from this fraction of its metacarpal short of its
+/// MCP on: the skin before it (the web and the palm's edge) folds against
+/// the thumb in every opposition, which the response resolves, and is no
+/// reason for a digit to stop closing.
+const JUDGE_FROM: f32 = 0.15;
 
 /// How far past its depth (in soft zones) rest overlap is forgiven, so
 /// that the rest pose moves nothing.
@@ -163,6 +184,8 @@ fn raster(
 #[derive(Debug, Clone, PartialEq)]
 struct Map {
     s0: f32,
+    /// Where fitting starts judging this digit's contact ([`JUDGE_FROM`]).
+    judge: f32,
     s1: f32,
     rows: usize,
     /// `rows × SECTORS` radii and whether each is known (1) or not (0).
@@ -362,6 +385,8 @@ pub struct SkinContact {
     maps: Vec<Map>,
     /// The vertices each digit owns.
     owned: [Vec<u32>; 5],
+    /// Each owned vertex's `t` on its own sweep (in the order of `owned`).
+    own_s: Vec<f32>,
     /// For each owned vertex (in the order of `owned`, digit by digit) and
     /// each digit: where it was at rest relative to that digit `(s, θ)`
     /// and the depth forgiven there.
@@ -383,14 +408,15 @@ impl SkinContact {
     ) -> SkinContact {
         let n = rest.len();
         let mut owned: [Vec<u32>; 5] = Default::default();
+        let mut own_s = Vec::new();
         let mut maps = Vec::with_capacity(5);
         for s in sweeps {
             let k = s.digit.index();
             let (c, m) = (s.joint_param(0), s.joint_param(1));
-            let s0 = if s.digit == Digit::Thumb {
-                c + (m - c) / 3.0
+            let (s0, judge) = if s.digit == Digit::Thumb {
+                (c + (m - c) / 3.0, c + (m - c) / 3.0)
             } else {
-                m - 0.15 * (m - c)
+                (m - MAP_FROM * (m - c), m - JUDGE_FROM * (m - c))
             };
             let length = s.key_length();
             let mut samples = Vec::new();
@@ -401,10 +427,11 @@ impl SkinContact {
                 let Some(b) = bindings.of(v).iter().find(|b| b.sweep as usize == k) else {
                     continue;
                 };
-                if b.weight <= 0.5 || b.t() < s0 {
+                if b.weight <= 0.5 || b.t() < s0 || (b.t() < judge && b.weight < BASE_OWN) {
                     continue;
                 }
                 owned[k].push(v as u32);
+                own_s.push(b.t());
                 let (theta, d) = b.polar();
                 samples.push((extended(b.t(), b.local.z, length), theta, d));
             }
@@ -510,6 +537,7 @@ impl SkinContact {
                 .collect();
             let mut map = Map {
                 s0,
+                judge,
                 s1,
                 rows,
                 radius,
@@ -552,6 +580,7 @@ impl SkinContact {
         SkinContact {
             maps,
             owned,
+            own_s,
             rest: rest_at,
             push: vec![Vec3::ZERO; n],
             moved: 0,
@@ -559,8 +588,8 @@ impl SkinContact {
     }
 
     /// The vertices `digit` owns: bound mainly to it (weight above one
-    /// half) from just before its MCP (the thumb: a third of the way up its
-    /// metacarpal) to the tip.
+    /// half, [`BASE_OWN`] before a finger's MCP) from halfway along a
+    /// finger's metacarpal (the thumb's: a third of the way up) to the tip.
     #[must_use]
     pub fn owned(&self, digit: Digit) -> &[u32] {
         &self.owned[digit.index()]
@@ -569,8 +598,9 @@ impl SkinContact {
     /// How deep (metres) the skins of the thumb and finger `finger` lie
     /// in each other, judged on the skin as [`SkinContact::apply`] judges
     /// it (rest overlap forgiven): the deepest of either's `positions`
-    /// inside the other's map, negative for the narrowest gap. `None` when
-    /// no skin of either is within [`REACH`] of the other's capsules. For
+    /// inside the other's map, the finger's skin and map from
+    /// [`JUDGE_FROM`] on, negative for the narrowest gap. `None` when no
+    /// skin of either is within [`REACH`] of the other's capsules. For
     /// fitting poses, on the sweeps of `posed`.
     pub fn depth_with_thumb(
         &mut self,
@@ -588,10 +618,15 @@ impl SkinContact {
             map.move_to(&posed.sweeps[b].table);
             let table = &posed.sweeps[b].table;
             let row0: usize = self.owned[..a].iter().map(Vec::len).sum();
+            let judge_a = self.maps[a].judge;
+            let map = &self.maps[b];
             for (i, &v) in self.owned[a].iter().enumerate() {
+                if self.own_s[row0 + i] < judge_a {
+                    continue;
+                }
                 let p = positions[v as usize];
                 map.depths(table, p, self.rest[row0 + i][b], |pl, _, known, depth| {
-                    if known >= 0.5 && pl.fade >= 0.5 {
+                    if known >= 0.5 && pl.fade >= 0.5 && pl.s >= map.judge {
                         deepest = Some(deepest.map_or(depth, |x| x.max(depth)));
                     }
                 });
@@ -714,8 +749,9 @@ mod tests {
 
     /// On a mesh much coarser than the map (the WebXR hand: 1,360
     /// vertices, a few millimetres apart) the map is known between the
-    /// vertices too, from the triangles they span: measured, 0.83–0.88 of
-    /// each map's bins (from its vertices and their neighbours alone,
+    /// vertices too, from the triangles they span: measured, 0.84–0.91 of
+    /// each map's bins where the digit's skin goes all round it (from its
+    /// [`JUDGE_FROM`] on; from its vertices and their neighbours alone,
     /// 0.10–0.22), and it still gives each vertex's own distance back
     /// (measured: medians within 0.1 mm).
     #[test]
@@ -729,7 +765,12 @@ mod tests {
         let rest = &h.rest_mesh().positions;
         let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings());
         for (k, map) in c.maps.iter().enumerate() {
-            let known = map.known.iter().sum::<f32>() / map.known.len() as f32;
+            let row_s = |i: usize| map.s0 + (map.s1 - map.s0) * i as f32 / (map.rows - 1) as f32;
+            let round: Vec<f32> = (0..map.rows)
+                .filter(|&i| row_s(i) >= map.judge)
+                .flat_map(|i| map.known[i * SECTORS..(i + 1) * SECTORS].iter().copied())
+                .collect();
+            let known = round.iter().sum::<f32>() / round.len() as f32;
             let mut err: Vec<f32> = c.owned[k]
                 .iter()
                 .filter_map(|&v| {
