@@ -32,12 +32,12 @@ fn sweeps_and_surface(h: &mut Hand) -> (Vec<Vec3>, Vec<Vec3>) {
 }
 
 #[test]
-fn every_hand_has_54_points_10_moving_and_a_bound_palm() {
+fn every_hand_has_54_points_8_moving_and_a_bound_palm() {
     for (name, h) in hands() {
         let p = h.palm();
         assert_eq!(p.grid().len(), 54, "{name}");
-        assert_eq!(p.moving().len(), 10, "{name}");
-        assert_eq!((0..54).filter(|&i| p.is_moving(i)).count(), 10, "{name}");
+        assert_eq!(p.moving().len(), 8, "{name}");
+        assert_eq!((0..54).filter(|&i| p.is_moving(i)).count(), 8, "{name}");
         assert!(
             p.vertex_count() > h.vertex_count() / 20,
             "{name}: only {} palm vertices",

@@ -32,7 +32,7 @@ export interface PalmSurfaceDebug {
   cols: number;
   /** The 54 interpolation points, x, y, z each, row by row. */
   points: Float32Array;
-  /** 1 for each of the 10 moving interpolation points, 0 for the others. */
+  /** 1 for each of the 8 moving interpolation points, 0 for the others. */
   moving: Uint8Array;
   /** The surface sampled on a `samples` × `samples` grid of (u, v), x, y, z each (u major). */
   surface: Float32Array;
@@ -152,7 +152,7 @@ impl JsHand {
     }
 
     /// The palm-control surface as of the last `update()`, for overlays:
-    /// the 54 interpolation points (the 10 moving ones marked) and the
+    /// the 54 interpolation points (the 8 moving ones marked) and the
     /// surface sampled on a grid.
     #[wasm_bindgen(js_name = palmSurfaceDebug)]
     pub fn palm_surface_debug(&self) -> PalmSurfaceDebugInfo {

@@ -377,7 +377,7 @@ mod tests {
             .chunks(POINT_STRIDE)
             .filter(|p| p[3] > 0.9 && p[4] < 0.2)
             .count();
-        assert_eq!(red, 10);
+        assert_eq!(red, 8);
     }
 
     #[test]

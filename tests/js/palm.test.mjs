@@ -59,7 +59,7 @@ test('pickPalm finds (u, v) on the palm from in front and undefined beside it', 
   const dbg = hand.palmSurfaceDebug();
   assert.equal(dbg.rows * dbg.cols, 54);
   assert.equal(dbg.points.length, 54 * 3);
-  assert.equal(dbg.moving.reduce((a, b) => a + b, 0), 10);
+  assert.equal(dbg.moving.reduce((a, b) => a + b, 0), 8);
   const n = dbg.samples;
   const mid = ((n - 1) / 2) * n + (n - 1) / 2;
   const c = dbg.surface.slice(3 * mid, 3 * mid + 3);

@@ -10,10 +10,17 @@
 //! leaves the skin, kept as a point of a skin triangle, so it follows the
 //! deformed skin exactly.
 //!
-//! **The 10 moving points** (Fig. 3(c)) sit in the crush area: two per
-//! finger short of its MCP ride with their metacarpal and rise along the
-//! palm's normal as the MCP bends; two over the thenar ride with the thenar
-//! flesh and rise as the thumb opposes. The other 44 take their
+//! **The 8 moving points** (Fig. 3(c)) sit in the crush area under the MCP
+//! line: two per finger short of its MCP ride with their metacarpal and
+//! rise along the palm's normal as the MCP bends. The paper has two more
+//! over the thenar, rising as the thumb opposes; on the default hand they sit
+//! on the thenar crease (the grid's second column) and lift it into the
+//! thenar skin folding over it, the largest source of intersecting pairs
+//! at `ok`, `pinch` and a grasp (measured on the default hand, with the
+//! skin contact judging the thumb against the fingers only: 124 → 102,
+//! 139 → 116 and 97 → 58 pairs without them, and no more crush; moved to
+//! the eminence's own column, the grid's border, they still add pairs), so
+//! the thenar is carried by the sweeps alone. The other 46 take their
 //! sweep-deformed positions; the surface is re-interpolated every update.
 //!
 //! **Binding, Eq. (2).** Every palm vertex (facing the palm side, projecting
@@ -56,8 +63,6 @@ const BEYOND: f32 = 0.15;
 /// a fifth of the palm's thickness in a fist (estimated from photographs of
 /// fists, as the paper's authors did from anatomy; not a measured figure).
 const RISE: [f32; 2] = [0.12, 0.2];
-/// The thenar eminence bulges as the thumb opposes.
-const THENAR_RISE: f32 = 0.12;
 
 /// Width (in `u`, `v`) of the band along the palm region's border over which
 /// the surface's result fades in; narrower along the MCP line, where the
@@ -298,8 +303,8 @@ impl Palm {
             -1.0
         };
 
-        // Moving points: two per finger short of its MCP, two on the thenar.
-        let mut moving = Vec::with_capacity(10);
+        // Moving points: two per finger short of its MCP.
+        let mut moving = Vec::with_capacity(8);
         let mut is_moving = [false; ROWS * COLS];
         for (k, digit) in Digit::FINGERS.iter().enumerate() {
             let col = 1 + 2 * k;
@@ -333,23 +338,6 @@ impl Palm {
                 is_moving[node] = true;
             }
         }
-        for row in [1usize, 2] {
-            let node = row * COLS + 1;
-            let rise = surface.normal(interp.u_params()[row], interp.v_params()[1])
-                * sign
-                * THENAR_RISE
-                * thickness[node];
-            moving.push(MovingPoint {
-                node,
-                digit: Digit::Thumb,
-                local: hand.to_local(rest_grid[node]),
-                rise: hand.dir_to_local(rise),
-                bone: None,
-                own: 1.0,
-            });
-            is_moving[node] = true;
-        }
-
         // Palm vertices: facing the palm side, projecting inside the domain,
         // within the palm's half thickness of the surface.
         let mut sorted = thickness;
@@ -539,8 +527,8 @@ impl Palm {
             .map(|v| (v.vertex as usize, v.weights, v.line))
     }
 
-    /// Deforms the palm: moves the interpolation points (44 from the skin,
-    /// 10 on their paths), re-interpolates the surface and rebuilds every
+    /// Deforms the palm: moves the interpolation points (46 from the skin,
+    /// 8 on their paths), re-interpolates the surface and rebuilds every
     /// palm vertex by Eq. (2), minus its palm-line depth. Allocates nothing.
     pub fn update(&mut self, posed: &Posed, positions: &mut [Vec3]) {
         let (frames, hand) = (&posed.frames, &self.hand);

@@ -13,6 +13,12 @@
 //! fingers touch along their webs, where neither map is (the web's skin
 //! belongs to both), so their contacts stay with the spheres' response.
 //!
+//! The palm's own skin (what the palm-control surface rebuilds, Eq. (2),
+//! and no digit owns) is kept out of the thumb's map too, by all of its
+//! depth: as the thumb opposes, its thenar skin folds over the palm, and
+//! the two would pass through each other along the thenar crease. The
+//! palm has no map of its own, so the thumb's skin does not give way.
+//!
 //! **Map.** `R(s, θ)` is tabulated at rest from the vertices the digit owns
 //! (its largest weight, above one half; on a finger's metacarpal, where the
 //! web is bound to both it and the thumb, [`BASE_OWN`]) from halfway along
@@ -109,7 +115,27 @@ const REACH: f32 = 0.003;
 /// Whether the skin contact, rather than the spheres' response, resolves
 /// digits `a` and `b` (indices): the thumb against a finger.
 pub(super) fn judged(a: usize, b: usize) -> bool {
-    a != b && (a == 0 || b == 0)
+    a != b && a < PALM && b < PALM && (a == 0 || b == 0)
+}
+
+/// The group of the palm's own skin (the vertices the palm-control surface
+/// rebuilds, Eq. (2), that no digit owns): it has no map, and is pushed out
+/// of the thumb's, where the thenar folds over the palm as the thumb
+/// opposes.
+const PALM: usize = 5;
+
+/// How much of its depth inside digit `b`'s map group `a`'s skin takes:
+/// half when both skins give way (the thumb and a finger), all of it for
+/// the palm's skin against the thumb (no palm map gives way); `None` when
+/// `a` is not judged against `b`.
+fn share(a: usize, b: usize) -> Option<f32> {
+    if judged(a, b) {
+        Some(0.5)
+    } else if a == PALM && b == Digit::Thumb.index() {
+        Some(1.0)
+    } else {
+        None
+    }
 }
 
 /// The sweep parameter `t` continued past the tip (`t = 1`) by the axial
@@ -384,7 +410,7 @@ impl Map {
 pub struct SkinContact {
     maps: Vec<Map>,
     /// The vertices each digit owns.
-    owned: [Vec<u32>; 5],
+    owned: [Vec<u32>; 6],
     /// Each owned vertex's `t` on its own sweep (in the order of `owned`).
     own_s: Vec<f32>,
     /// For each owned vertex (in the order of `owned`, digit by digit) and
@@ -398,16 +424,18 @@ pub struct SkinContact {
 
 impl SkinContact {
     /// The maps and allowances of a hand at rest, its skin `rest` with
-    /// triangles `indices`.
+    /// triangles `indices`; `palm`: the vertices the palm-control surface
+    /// rebuilds.
     #[must_use]
     pub fn new(
         rest: &[Vec3],
         indices: &[u32],
         sweeps: &[Sweep; 5],
         bindings: &Bindings,
+        palm: &[u32],
     ) -> SkinContact {
         let n = rest.len();
-        let mut owned: [Vec<u32>; 5] = Default::default();
+        let mut owned: [Vec<u32>; 6] = Default::default();
         let mut own_s = Vec::new();
         let mut maps = Vec::with_capacity(5);
         for s in sweeps {
@@ -552,12 +580,22 @@ impl SkinContact {
             map.move_to(&s.table);
             maps.push(map);
         }
+        let mut mine = vec![false; n];
+        for &v in owned[..PALM].iter().flatten() {
+            mine[v as usize] = true;
+        }
+        for &v in palm {
+            if !mine[v as usize] {
+                owned[PALM].push(v);
+                own_s.push(f32::NAN);
+            }
+        }
         let mut rest_at = Vec::new();
         for (a, list) in owned.iter().enumerate() {
             for &v in list {
                 let mut row = [(f32::NAN, 0.0, 0.0); 5];
                 for (b, map) in maps.iter().enumerate() {
-                    if !judged(a, b) {
+                    if share(a, b).is_none() {
                         continue;
                     }
                     // The deepest of the stretches it lies in.
@@ -649,11 +687,11 @@ impl SkinContact {
         }
         let mut moved = 0;
         let mut row0 = 0;
-        for a in 0..5 {
-            for b in 0..5 {
-                if !judged(a, b) {
+        for a in 0..self.owned.len() {
+            for b in 0..PALM {
+                let Some(part) = share(a, b) else {
                     continue;
-                }
+                };
                 let map = &self.maps[b];
                 let table = &posed.sweeps[b].table;
                 for (i, &v) in self.owned[a].iter().enumerate() {
@@ -667,7 +705,7 @@ impl SkinContact {
                         // past the stretch's ends and near the axis (inside
                         // [`CORE`] of the radius), where `θ` and the way out
                         // swing round for the least move of the point.
-                        let amount = soft_push_within(-0.5 * depth - CLEAR, SKIN_SOFT)
+                        let amount = soft_push_within(-part * depth - CLEAR, SKIN_SOFT)
                             * known.min(1.0)
                             * pl.fade
                             * smoothstep(pl.d / (CORE * r));
@@ -703,6 +741,10 @@ mod tests {
     use super::*;
     use crate::hand::{Hand, Side};
 
+    fn palm_of(h: &Hand) -> Vec<u32> {
+        h.palm().vertex_indices().map(|v| v as u32).collect()
+    }
+
     /// Each digit's map gives its own skin back at rest: the radius it
     /// tabulates where each of its vertices lies is that vertex's distance
     /// from the axis (four in five are placed where the map is known;
@@ -713,7 +755,7 @@ mod tests {
         for side in [Side::Right, Side::Left] {
             let h = Hand::default_hand(side, 3000).unwrap();
             let rest = &h.rest_mesh().positions;
-            let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings());
+            let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
             for (k, map) in c.maps.iter().enumerate() {
                 let mut err: Vec<f32> = Vec::new();
                 for &v in &c.owned[k] {
@@ -763,7 +805,7 @@ mod tests {
         .unwrap();
         let h = Hand::from_glb(&bytes).unwrap();
         let rest = &h.rest_mesh().positions;
-        let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings());
+        let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
         for (k, map) in c.maps.iter().enumerate() {
             let row_s = |i: usize| map.s0 + (map.s1 - map.s0) * i as f32 / (map.rows - 1) as f32;
             let round: Vec<f32> = (0..map.rows)
@@ -805,7 +847,7 @@ mod tests {
         h.set_preset("rest").unwrap();
         h.update();
         let rest = h.rest_mesh().positions.clone();
-        let mut c = SkinContact::new(&rest, h.indices(), h.sweeps(), h.bindings());
+        let mut c = SkinContact::new(&rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
         let mut p = rest.clone();
         c.apply(h.posed(), &mut p);
         assert_eq!(c.moved(), 0);
