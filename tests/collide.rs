@@ -316,11 +316,11 @@ fn a_grasped_ball_touches_every_finger_that_closes_on_it() {
 
 /// Balls of other sizes and in other places on the palm are held as a
 /// hand holds them: the thumb and at least three fingers meet the skin
-/// within half a millimetre (measured: the thumb 0.21–0.29 mm on all
-/// eight, three to five fingers). Not yet for a 25 mm ball nearer the
+/// within half a millimetre (measured: the thumb 0.19–0.28 mm on all
+/// eight, four or five fingers). Not yet for a 25 mm ball nearer the
 /// wrist, (0.45, 0.45): the thumb meets it but only two fingers do on
 /// either hand (the index closes past or onto the thumb, 1.5 and 19.6 mm
-/// off), as before the grasp was judged on the skin.
+/// off).
 #[test]
 fn balls_of_other_sizes_and_places_are_held_by_the_thumb_and_three_fingers() {
     let mut missed = Vec::new();

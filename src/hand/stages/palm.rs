@@ -14,11 +14,11 @@
 //! line: two per finger short of its MCP ride with their metacarpal and
 //! rise along the palm's normal as the MCP bends. The paper has two more
 //! over the thenar, rising as the thumb opposes; on the default hand they sit
-//! on the thenar crease (the grid's second column) and lift it into the
-//! thenar skin folding over it, the largest source of intersecting pairs
-//! at `ok`, `pinch` and a grasp (measured on the default hand, with the
-//! skin contact judging the thumb against the fingers only: 124 → 102,
-//! 139 → 116 and 97 → 58 pairs without them, and no more crush; moved to
+//! on the thenar crease (the grid's second column) and lift it, up to
+//! 4.4 mm at a grasp, into the thenar skin folding over it (measured on
+//! the default hand, with the skin contact judging the thumb against the
+//! fingers only: `ok`, `pinch` and a grasp 124 → 102, 139 → 116 and
+//! 97 → 58 intersecting pairs without them, and no more crush; moved to
 //! the eminence's own column, the grid's border, they still add pairs), so
 //! the thenar is carried by the sweeps alone. The other 46 take their
 //! sweep-deformed positions; the surface is re-interpolated every update.
@@ -41,7 +41,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::geom::surface::SurfaceBasis;
-use crate::geom::{BSplineSurface, Frame, SurfaceInterpolation};
+use crate::geom::{BSplineSurface, SurfaceInterpolation};
 use crate::hand::error::HandError;
 use crate::hand::model::dof::{self, Bends};
 use crate::hand::model::mesh::Mesh;
@@ -107,15 +107,14 @@ impl SkinPoint {
 pub struct MovingPoint {
     /// Grid index (`row * COLS + col`).
     pub node: usize,
-    /// The joint whose bending raises it: a finger's MCP, or the thumb's CMC.
+    /// The finger whose MCP's bending raises it.
     pub digit: Digit,
-    /// Rest position in the frame it rides with.
+    /// Rest position in the frame of the bone it rides with.
     local: Vec3,
     /// Rise at the end of the path, in that frame.
     rise: Vec3,
-    /// Bone it rides with (`None`: its sweep-deformed skin point, with the
-    /// rise turned as the palm is).
-    bone: Option<usize>,
+    /// The bone it rides with: its finger's metacarpal.
+    bone: usize,
     /// How much of its skin point its own digit's sweep carries: where
     /// another digit (the thumb, at the web) also moves it, only this share
     /// of the sweeps' displacement is the crush to correct.
@@ -155,8 +154,6 @@ pub struct PalmLine {
 /// The palm-control surface of one hand.
 #[derive(Debug, Clone)]
 pub struct Palm {
-    /// The hand's frame at rest, which the paths without a bone turn with.
-    hand: Frame,
     nodes: Vec<SkinPoint>,
     moving: Vec<MovingPoint>,
     is_moving: [bool; ROWS * COLS],
@@ -332,7 +329,7 @@ impl Palm {
                     digit: *digit,
                     local: frame.to_local(rest_grid[node]),
                     rise: frame.dir_to_local(rise),
-                    bone: Some(bone),
+                    bone,
                     own,
                 });
                 is_moving[node] = true;
@@ -396,7 +393,6 @@ impl Palm {
             (k, dof::DOFS[i].max_deg.to_radians() - rest[i])
         });
         Ok(Palm {
-            hand,
             nodes,
             moving,
             is_moving,
@@ -531,7 +527,7 @@ impl Palm {
     /// 8 on their paths), re-interpolates the surface and rebuilds every
     /// palm vertex by Eq. (2), minus its palm-line depth. Allocates nothing.
     pub fn update(&mut self, posed: &Posed, positions: &mut [Vec3]) {
-        let (frames, hand) = (&posed.frames, &self.hand);
+        let frames = &posed.frames;
         for (i, node) in self.nodes.iter().enumerate() {
             self.sweep_grid[i] = node.at(positions);
         }
@@ -541,21 +537,23 @@ impl Palm {
             let s = smooth(activation[m.digit.index()]);
             let swept = self.sweep_grid[m.node];
             // From the sweep-deformed point toward the predefined end of the
-            // path as the joint bends.
-            let end = match m.bone {
-                // The sweeps crush the palm inward: correct the depth along
-                // the palm's normal only, and leave the skin's sideways
-                // motion (the thumb pulls on the web) to the sweeps.
-                Some(b) => {
-                    let normal = frames[b].dir_to_world(m.rise).normalize_or_zero();
-                    swept
-                        + normal
-                            * ((frames[b].to_world(m.local + m.rise) - swept).dot(normal) * m.own)
-                }
-                None => swept + hand.dir_to_world(m.rise),
-            };
+            // path as the joint bends. The sweeps crush the palm inward:
+            // correct the depth along the palm's normal only, and leave the
+            // skin's sideways motion (the thumb pulls on the web) to the
+            // sweeps.
+            let frame = &frames[m.bone];
+            let normal = frame.dir_to_world(m.rise).normalize_or_zero();
+            let end =
+                swept + normal * ((frame.to_world(m.local + m.rise) - swept).dot(normal) * m.own);
             self.grid[m.node] = swept.lerp(end, s);
         }
+        self.rebuild(&activation, positions);
+    }
+
+    /// Re-interpolates the surface through `grid` and the sweeps' surface
+    /// through `sweep_grid`, and rebuilds every palm vertex by Eq. (2) on
+    /// them, minus its palm-line depth at `activation`.
+    fn rebuild(&mut self, activation: &[f32; 5], positions: &mut [Vec3]) {
         self.surface.update(&self.interp, &self.grid);
         self.sweep_surface.update(&self.interp, &self.sweep_grid);
         for pv in &self.vertices {
@@ -957,28 +955,18 @@ mod tests {
         posed.bends = Bends::new(&posed.angles, &rig.rest_pose);
     }
 
-    /// Sets every interpolation point on a path (without a bone) to where
-    /// `motion` takes it, raised by the thumb's CMC, and returns the pose
-    /// of that joint's full activation: the surface it interpolates is
-    /// then the rest surface moved by `motion`.
-    fn move_whole_grid(palm: &mut Palm, rig: &Rig, motion: impl Fn(Vec3) -> Vec3) -> Posed {
-        let grid = palm.grid.clone();
-        palm.moving = grid
-            .iter()
-            .enumerate()
-            .map(|(node, &g)| MovingPoint {
-                node,
-                digit: Digit::Thumb,
-                local: palm.hand.to_local(g),
-                rise: palm.hand.dir_to_local(motion(g) - g),
-                bone: None,
-                own: 1.0,
-            })
-            .collect();
-        let mut posed = Posed::rest(rig);
-        bend_fully(&mut posed, rig, &[Digit::Thumb]);
-        assert_eq!(palm.joint_activation(&posed.bends)[0], 1.0);
-        posed
+    /// Moves every interpolation point of the surface (not the sweeps') to
+    /// where `motion` takes its rest place, rebuilds the palm of `mesh` on
+    /// it, and returns the skin: the surface it interpolates is the rest
+    /// surface moved by `motion`.
+    fn move_whole_grid(palm: &mut Palm, mesh: &Mesh, motion: impl Fn(Vec3) -> Vec3) -> Vec<Vec3> {
+        let mut p = mesh.positions.clone();
+        for (i, node) in palm.nodes.iter().enumerate() {
+            palm.sweep_grid[i] = node.at(&p);
+            palm.grid[i] = motion(palm.sweep_grid[i]);
+        }
+        palm.rebuild(&[0.0; 5], &mut p);
+        p
     }
 
     /// With its interpolation points moved rigidly, the surface moves
@@ -988,10 +976,8 @@ mod tests {
     fn palm_vertices_move_rigidly_with_their_surface() {
         let q = Quat::from_axis_angle(Vec3::new(0.6, 0.2, -0.7).normalize(), 0.5);
         let motion = |p: Vec3| q * p + Vec3::new(0.01, -0.02, 0.015);
-        for (name, mesh, rig, mut palm) in hands() {
-            let posed = move_whole_grid(&mut palm, &rig, motion);
-            let mut p = mesh.positions.clone();
-            palm.update(&posed, &mut p);
+        for (name, mesh, _, mut palm) in hands() {
+            let p = move_whole_grid(&mut palm, &mesh, motion);
             let mut whole = 0;
             for pv in &palm.vertices {
                 let v = mesh.positions[pv.vertex as usize];

@@ -411,7 +411,8 @@ pub struct SkinContact {
     maps: Vec<Map>,
     /// The vertices each digit owns.
     owned: [Vec<u32>; 6],
-    /// Each owned vertex's `t` on its own sweep (in the order of `owned`).
+    /// Each digit's owned vertex's `t` on its own sweep (in the order of
+    /// `owned`; the palm's group, last, has no sweep of its own).
     own_s: Vec<f32>,
     /// For each owned vertex (in the order of `owned`, digit by digit) and
     /// each digit: where it was at rest relative to that digit `(s, θ)`
@@ -587,7 +588,6 @@ impl SkinContact {
         for &v in palm {
             if !mine[v as usize] {
                 owned[PALM].push(v);
-                own_s.push(f32::NAN);
             }
         }
         let mut rest_at = Vec::new();
@@ -798,12 +798,11 @@ mod tests {
     /// (measured: medians within 0.1 mm).
     #[test]
     fn a_coarse_meshs_map_is_known_between_its_vertices() {
-        let bytes = std::fs::read(concat!(
+        let h = Hand::from_glb(include_bytes!(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/tests/fixtures/webxr-generic-hand-right.glb"
-        ))
+        )))
         .unwrap();
-        let h = Hand::from_glb(&bytes).unwrap();
         let rest = &h.rest_mesh().positions;
         let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
         for (k, map) in c.maps.iter().enumerate() {
