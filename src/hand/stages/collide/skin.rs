@@ -233,6 +233,24 @@ struct Map {
     span_planes: Vec<[(Vec3, Vec3); 2]>,
 }
 
+/// Vertices in a chunk of a group: the chunk's bounding sphere culls the
+/// maps' stretches its vertices cannot reach.
+const CHUNK: usize = 32;
+
+/// The Morton code of `p` within the box `(lo, size)`, 10 bits an axis.
+fn morton(p: Vec3, lo: Vec3, size: Vec3) -> u32 {
+    let q =
+        ((p - lo) / size.max(Vec3::splat(1e-9)) * 1023.0).clamp(Vec3::ZERO, Vec3::splat(1023.0));
+    let spread = |x: f32| {
+        let mut v = x as u32;
+        v = (v | (v << 16)) & 0x0300_00ff;
+        v = (v | (v << 8)) & 0x0300_f00f;
+        v = (v | (v << 4)) & 0x030c_30c3;
+        (v | (v << 2)) & 0x0924_9249
+    };
+    spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2)
+}
+
 /// Where a point is relative to a digit's sweep.
 #[derive(Debug, Clone, Copy)]
 struct Place {
@@ -292,13 +310,11 @@ impl Map {
         }
         let (lo, hi) = (t0.max(self.s0).min(1.0), t1.min(1.0));
         let mut t = (t0 + (t1 - t0) * f).clamp(lo, hi);
-        let mut frame = table.frame(SweepPoint::at(t));
         for _ in 0..STEPS {
-            let z = frame.0.z_axis.dot(p - frame.1);
-            t = (t + z / self.length).clamp(lo, hi);
-            frame = table.frame(SweepPoint::at(t));
+            let (axis, o) = table.axis(SweepPoint::at(t));
+            t = (t + axis.dot(p - o) / self.length).clamp(lo, hi);
         }
-        let (m, o): (Mat3, Vec3) = frame;
+        let (m, o): (Mat3, Vec3) = table.frame(SweepPoint::at(t));
         let q = p - o;
         let (x, y, z) = (m.x_axis.dot(q), m.y_axis.dot(q), m.z_axis.dot(q));
         let d = (x * x + y * y).sqrt();
@@ -339,12 +355,14 @@ impl Map {
     /// Calls `each(place, R, known, depth)` for every stretch of this map,
     /// posed on `table`, that places `p` where the map is known at all:
     /// `depth` is how far `p` lies inside the skin there, the rest overlap
-    /// of `rest = (s, θ, allowance)` forgiven.
+    /// of `rest = (s, θ, allowance)` forgiven. Only the stretches in
+    /// `spans` (a bit each) are tried.
     fn depths(
         &self,
         table: &SweepTable,
         p: Vec3,
         rest: (f32, f32, f32),
+        spans: u32,
         mut each: impl FnMut(&Place, f32, f32, f32),
     ) {
         if (p - self.bound.0).length_squared() > self.bound.1 {
@@ -352,7 +370,7 @@ impl Map {
         }
         let (s_rest, th_rest, allow) = rest;
         for (k, &(c, r2)) in self.span_bounds.iter().enumerate() {
-            if (p - c).length_squared() > r2 {
+            if spans & (1 << k) == 0 || (p - c).length_squared() > r2 {
                 continue;
             }
             let Some(pl) = self.place_in(table, p, k) else {
@@ -369,6 +387,22 @@ impl Map {
                 r - pl.d - self.forgiven(&pl, s_rest, th_rest, allow),
             );
         }
+    }
+
+    /// The stretches (a bit each) whose bounds meet the sphere `(c, r)`.
+    fn spans_near(&self, (c, r): (Vec3, f32)) -> u32 {
+        let near = |(o, r2): (Vec3, f32)| {
+            let reach = r2.sqrt() + r;
+            (c - o).length_squared() <= reach * reach
+        };
+        if !near(self.bound) {
+            return 0;
+        }
+        self.span_bounds
+            .iter()
+            .enumerate()
+            .filter(|&(_, &b)| near(b))
+            .fold(0, |m, (j, _)| m | 1 << j)
     }
 
     fn move_to(&mut self, table: &SweepTable) {
@@ -418,6 +452,13 @@ pub struct SkinContact {
     /// each digit: where it was at rest relative to that digit `(s, θ)`
     /// and the depth forgiven there.
     rest: Vec<[(f32, f32, f32); 5]>,
+    /// Each group's vertices in runs of at most [`CHUNK`], close together
+    /// at rest (`owned` is in Morton order of the rest positions): ranges
+    /// into `owned[group]`, group by group.
+    chunks: [Vec<(u32, u32)>; 6],
+    /// Scratch: each chunk's bounding sphere now (centre, radius), in the
+    /// order of `chunks`.
+    chunk_bounds: Vec<(Vec3, f32)>,
     /// Scratch: each vertex's push.
     push: Vec<Vec3>,
     moved: u32,
@@ -564,6 +605,8 @@ impl SkinContact {
                     (w[0], w[1], r)
                 })
                 .collect();
+            // A digit has a stretch a joint and the tip's cap: a bit each.
+            debug_assert!(spans.len() <= 32);
             let mut map = Map {
                 s0,
                 judge,
@@ -590,6 +633,40 @@ impl SkinContact {
                 owned[PALM].push(v);
             }
         }
+        // Each group in Morton order of its rest positions, cut into chunks
+        // of neighbours (the skin a chunk covers stays small as the hand
+        // bends).
+        let lo = rest
+            .iter()
+            .copied()
+            .fold(Vec3::splat(f32::INFINITY), Vec3::min);
+        let hi = rest
+            .iter()
+            .copied()
+            .fold(Vec3::splat(f32::NEG_INFINITY), Vec3::max);
+        let key = |v: u32| morton(rest[v as usize], lo, hi - lo);
+        let mut row0 = 0;
+        for list in owned.iter_mut().take(PALM) {
+            let mut pairs: Vec<(u32, f32)> = list
+                .iter()
+                .copied()
+                .zip(own_s[row0..row0 + list.len()].iter().copied())
+                .collect();
+            pairs.sort_by_key(|&(v, _)| key(v));
+            for (i, (v, t)) in pairs.into_iter().enumerate() {
+                list[i] = v;
+                own_s[row0 + i] = t;
+            }
+            row0 += list.len();
+        }
+        owned[PALM].sort_by_key(|&v| key(v));
+        let chunks: [Vec<(u32, u32)>; 6] = std::array::from_fn(|a| {
+            (0..owned[a].len())
+                .step_by(CHUNK)
+                .map(|i| (i as u32, (i + CHUNK).min(owned[a].len()) as u32))
+                .collect()
+        });
+        let chunk_count = chunks.iter().map(Vec::len).sum();
         let mut rest_at = Vec::new();
         for (a, list) in owned.iter().enumerate() {
             for &v in list {
@@ -620,6 +697,8 @@ impl SkinContact {
             owned,
             own_s,
             rest: rest_at,
+            chunks,
+            chunk_bounds: vec![(Vec3::ZERO, 0.0); chunk_count],
             push: vec![Vec3::ZERO; n],
             moved: 0,
         }
@@ -663,14 +742,42 @@ impl SkinContact {
                     continue;
                 }
                 let p = positions[v as usize];
-                map.depths(table, p, self.rest[row0 + i][b], |pl, _, known, depth| {
-                    if known >= 0.5 && pl.fade >= 0.5 && pl.s >= map.judge {
-                        deepest = Some(deepest.map_or(depth, |x| x.max(depth)));
-                    }
-                });
+                map.depths(
+                    table,
+                    p,
+                    self.rest[row0 + i][b],
+                    u32::MAX,
+                    |pl, _, known, depth| {
+                        if known >= 0.5 && pl.fade >= 0.5 && pl.s >= map.judge {
+                            deepest = Some(deepest.map_or(depth, |x| x.max(depth)));
+                        }
+                    },
+                );
             }
         }
         deepest
+    }
+
+    /// Each chunk's bounding sphere at `positions`.
+    fn bound_chunks(&mut self, positions: &[Vec3]) {
+        let mut bounds = self.chunk_bounds.iter_mut();
+        for (list, chunks) in self.owned.iter().zip(&self.chunks) {
+            for &(i0, i1) in chunks {
+                let vs = &list[i0 as usize..i1 as usize];
+                let (lo, hi) = vs.iter().map(|&v| positions[v as usize]).fold(
+                    (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                    |(lo, hi), p| (lo.min(p), hi.max(p)),
+                );
+                let c = (lo + hi) * 0.5;
+                let r2 = vs
+                    .iter()
+                    .map(|&v| (positions[v as usize] - c).length_squared())
+                    .fold(0.0f32, f32::max);
+                if let Some(b) = bounds.next() {
+                    *b = (c, r2.sqrt());
+                }
+            }
+        }
     }
 
     /// Vertices the last [`SkinContact::apply`] moved.
@@ -685,8 +792,10 @@ impl SkinContact {
         for (k, map) in self.maps.iter_mut().enumerate() {
             map.move_to(&posed.sweeps[k].table);
         }
+        self.bound_chunks(positions);
         let mut moved = 0;
         let mut row0 = 0;
+        let mut c0 = 0;
         for a in 0..self.owned.len() {
             for b in 0..PALM {
                 let Some(part) = share(a, b) else {
@@ -694,33 +803,47 @@ impl SkinContact {
                 };
                 let map = &self.maps[b];
                 let table = &posed.sweeps[b].table;
-                for (i, &v) in self.owned[a].iter().enumerate() {
-                    // Each stretch's push, averaged with the pushes as
-                    // weights (continuous where two stretches meet).
-                    let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
-                    let p = positions[v as usize];
-                    map.depths(table, p, self.rest[row0 + i][b], |pl, r, known, depth| {
-                        // Out to halfway: its height over the interface is
-                        // `−depth / 2`. Eased out where the map is not known,
-                        // past the stretch's ends and near the axis (inside
-                        // [`CORE`] of the radius), where `θ` and the way out
-                        // swing round for the least move of the point.
-                        let amount = soft_push_within(-part * depth - CLEAR, SKIN_SOFT)
-                            * known.min(1.0)
-                            * pl.fade
-                            * smoothstep(pl.d / (CORE * r));
-                        if amount > 0.0 {
-                            let w = amount * amount;
-                            sum += pl.out * (amount * w);
-                            weight += w;
+                for (k, &(i0, i1)) in self.chunks[a].iter().enumerate() {
+                    let spans = map.spans_near(self.chunk_bounds[c0 + k]);
+                    if spans == 0 {
+                        continue;
+                    }
+                    for i in i0 as usize..i1 as usize {
+                        let v = self.owned[a][i];
+                        // Each stretch's push, averaged with the pushes as
+                        // weights (continuous where two stretches meet).
+                        let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
+                        let p = positions[v as usize];
+                        map.depths(
+                            table,
+                            p,
+                            self.rest[row0 + i][b],
+                            spans,
+                            |pl, r, known, depth| {
+                                // Out to halfway: its height over the interface is
+                                // `−depth / 2`. Eased out where the map is not known,
+                                // past the stretch's ends and near the axis (inside
+                                // [`CORE`] of the radius), where `θ` and the way out
+                                // swing round for the least move of the point.
+                                let amount = soft_push_within(-part * depth - CLEAR, SKIN_SOFT)
+                                    * known.min(1.0)
+                                    * pl.fade
+                                    * smoothstep(pl.d / (CORE * r));
+                                if amount > 0.0 {
+                                    let w = amount * amount;
+                                    sum += pl.out * (amount * w);
+                                    weight += w;
+                                }
+                            },
+                        );
+                        if weight > 0.0 {
+                            self.push[v as usize] += sum / weight;
                         }
-                    });
-                    if weight > 0.0 {
-                        self.push[v as usize] += sum / weight;
                     }
                 }
             }
             row0 += self.owned[a].len();
+            c0 += self.chunks[a].len();
         }
         for owned in &self.owned {
             for &v in owned {
