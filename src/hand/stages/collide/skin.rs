@@ -25,10 +25,11 @@
 //! a finger's metacarpal (the thumb's: a third of the way up) to the tip,
 //! binned by `s` (the sweep's `t`, continued past the tip by the axial
 //! offset over the sweep's length) and `θ`, and between them from the
-//! triangles they span (laid out in `(s, θ)`, `d` interpolated across
-//! each), so that a mesh coarser than the bins fills its map as a fine one
-//! does; bins no owned skin covers stay unknown, and a lookup there fades
-//! out.
+//! triangles they span (laid out in `(s, θ)`; a bin's radius is where the
+//! ray out from the axis meets the flat face), so that a mesh coarser than
+//! the bins fills its map as a fine one does, with the faces the other
+//! skin can cross rather than a surface bulging through the vertices; bins
+//! no owned skin covers stay unknown, and a lookup there fades out.
 //!
 //! **Allowance.** Where the rest mesh already lies inside (or within the
 //! soft zone of) another digit's map (the map's bins, the thenar against
@@ -150,18 +151,30 @@ fn extended(t: f32, z: f32, length: f32) -> f32 {
 
 /// Adds the skin triangle with corners `(s, θ, d)` to the map bins of
 /// `grid = (s0, s1, rows)` whose centres it covers (in `(s, θ)`, `θ`
-/// unwrapped round the first corner): `d` interpolated there, summed into
-/// `sum` and counted in `count`. A triangle round the axis (past its tip)
-/// or reaching across half a turn is left to its vertices.
+/// unwrapped round the first corner): the face's distance from the axis
+/// there (`s` unrolled to `length` metres), summed into `sum` and counted
+/// in `count`. A triangle round the axis (past its tip) or reaching across
+/// half a turn is left to its vertices.
 fn raster(
     corners: [(f32, f32, f32); 3],
     grid: (f32, f32, usize),
+    length: f32,
     sum: &mut [f32],
     count: &mut [f32],
 ) {
     use std::f32::consts::{PI, TAU};
     let (s0, s1, rows) = grid;
     let th0 = corners[0].1;
+    // The face itself, in the sweep's cylinder unrolled to its rest
+    // length: a bin's radius is where the ray out from the axis at its
+    // `(s, θ)` meets the face's plane (a flat face between vertices lies
+    // inside the circle through them; interpolating `d` would bulge it).
+    let xyz = corners.map(|(sv, th, d)| {
+        let th = th0 + (th - th0 + PI).rem_euclid(TAU) - PI;
+        Vec3::new(d * th.cos(), d * th.sin(), sv * length)
+    });
+    let normal = (xyz[1] - xyz[0]).cross(xyz[2] - xyz[0]);
+    let offset = normal.dot(xyz[0]);
     let p = corners.map(|(sv, th, d)| {
         let th = th0 + (th - th0 + PI).rem_euclid(TAU) - PI;
         (
@@ -200,7 +213,17 @@ fn raster(
                 continue;
             }
             let k = i * SECTORS + jx.rem_euclid(SECTORS as i32) as usize;
-            sum[k] += a * p[0].2 + b * p[1].2 + c * p[2].2;
+            let lerp = a * p[0].2 + b * p[1].2 + c * p[2].2;
+            let th = x / SECTORS as f32 * TAU;
+            let z = (s0 + (s1 - s0) * y / (rows - 1) as f32) * length;
+            let towards = normal.x * th.cos() + normal.y * th.sin();
+            let flat = (offset - normal.z * z) / towards;
+            // Faces seen edge-on from the axis keep the interpolation.
+            sum[k] += if towards.abs() > 1e-3 * normal.length() && flat > 0.0 {
+                flat.min(lerp)
+            } else {
+                lerp
+            };
             count[k] += 1.0;
         }
     }
@@ -535,6 +558,7 @@ impl SkinContact {
                 raster(
                     q.map(|i| samples[i as usize]),
                     (s0, s1, rows),
+                    length,
                     &mut tri_sum,
                     &mut tri_count,
                 );
@@ -917,8 +941,11 @@ mod tests {
     /// vertices too, from the triangles they span: measured, 0.84–0.91 of
     /// each map's bins where the digit's skin goes all round it (from its
     /// [`JUDGE_FROM`] on; from its vertices and their neighbours alone,
-    /// 0.10–0.22), and it still gives each vertex's own distance back
-    /// (measured: medians within 0.1 mm).
+    /// 0.10–0.22). It holds the faces themselves, not a surface bulging
+    /// through the vertices: at each owned triangle's centre the median
+    /// error is 0.05–0.08 mm (interpolating `d` across the triangles gave
+    /// 0.24–0.54 mm, the faces' sagitta), and 0.11–0.14 mm at the
+    /// vertices (their bins blend with the faces' around them).
     #[test]
     fn a_coarse_meshs_map_is_known_between_its_vertices() {
         let h = Hand::from_glb(include_bytes!(concat!(
@@ -948,16 +975,31 @@ mod tests {
                 })
                 .collect();
             err.sort_by(f32::total_cmp);
+            // The faces between them: each owned triangle's centroid.
+            let mine: std::collections::HashSet<u32> = c.owned[k].iter().copied().collect();
+            let mut face: Vec<f32> = h
+                .indices()
+                .chunks_exact(3)
+                .filter(|t| t.iter().all(|v| mine.contains(v)))
+                .filter_map(|t| {
+                    let p = t.iter().map(|&v| rest[v as usize]).sum::<Vec3>() / 3.0;
+                    (0..map.spans.len())
+                        .filter_map(|s| map.place_in(&h.sweeps()[k].table, p, s))
+                        .filter(|pl| pl.fade >= 0.5)
+                        .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
+                        .filter(|((_, known), _)| *known >= 0.5)
+                        .map(|((r, _), d)| (r - d).abs())
+                        .reduce(f32::min)
+                })
+                .collect();
+            face.sort_by(f32::total_cmp);
+            let (at_v, at_f) = (err[err.len() / 2], face[face.len() / 2]);
             println!(
-                "digit {k}: {known:.2} of the bins known, median error {} m",
-                err[err.len() / 2]
+                "digit {k}: {known:.2} of the bins known, median error {at_v} m at the vertices, {at_f} m at the faces' centres"
             );
             assert!(known >= 0.75, "digit {k}: {known} of the map known");
-            assert!(
-                err[err.len() / 2] < 1e-4,
-                "digit {k}: median {} m",
-                err[err.len() / 2]
-            );
+            assert!(at_v < 2e-4, "digit {k}: median {at_v} m at the vertices");
+            assert!(at_f < 1.5e-4, "digit {k}: median {at_f} m at the faces");
         }
     }
 
