@@ -586,9 +586,9 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
 /// its gap and clearance (0.35 mm) plus up to half its soft zone short of
 /// the interface, so pads that barely touch end farther apart than pads
 /// pressed together: at the WebXR hand's `ok` (its skin contact maps
-/// filled between the coarse mesh's vertices) 0.67 mm, a miss of 0.17 mm;
-/// the default hand's pads 0.0–0.5 mm.
-const PAD_STANDOFF: f32 = 0.0007;
+/// filled between the coarse mesh's vertices) 0.62 mm, a miss of 0.12 mm;
+/// the default hand's pads 0.0–0.4 mm.
+const PAD_STANDOFF: f32 = 0.00065;
 
 /// Where a fitted pose brings the thumb's and the index's pads together
 /// (pinch and ok: their skins within half a millimetre before the
