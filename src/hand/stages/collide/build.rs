@@ -83,13 +83,13 @@ impl Collisions {
     ) -> Result<Collisions, HandError> {
         settings.validate()?;
         let n = rest.len();
-        // Where each digit's chain starts: at its MCP, so that the bases of
-        // neighbouring fingers (a straight index beside a curled middle)
-        // and the thumb's base against the index keep apart too; the skin
-        // before it (the webs, bound to two sweeps) has no sphere.
+        // Where each digit's chain starts: past the web.
         let mut start = [0.0f32; 5];
         for s in sweeps {
-            start[s.digit.index()] = s.joint_param(1);
+            let (a, b) = (s.joint_param(1), s.joint_param(2));
+            // The thumb has no web past its MCP; the fingers do.
+            let past = if s.digit == Digit::Thumb { 0.2 } else { 0.35 };
+            start[s.digit.index()] = a + past * (b - a);
         }
         let owner: Vec<Option<(Digit, f32)>> =
             (0..n).map(|v| digit_of(bindings, v, &start)).collect();
