@@ -180,13 +180,12 @@ impl Pipeline {
             Settings::default(),
         )?;
         let response = Response::new(&collisions, n);
-        let palm_skin: Vec<u32> = palm.vertex_indices().map(|v| v as u32).collect();
         let skin = SkinContact::new(
             &mesh.positions,
             &mesh.indices,
             &rest.sweeps,
             &bindings,
-            &palm_skin,
+            palm.vertex_indices(),
         );
         let flesh = Flesh::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &rest.sweeps, rig, n);

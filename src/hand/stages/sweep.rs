@@ -81,19 +81,6 @@ impl SweepTable {
         (m, self.origin[i].lerp(self.origin[i + 1], f))
     }
 
-    /// The sweep's direction and origin at `at`: the third column and the
-    /// origin of [`SweepTable::frame`], for searches along the sweep.
-    #[inline]
-    #[must_use]
-    pub fn axis(&self, at: SweepPoint) -> (Vec3, Vec3) {
-        let (i, f) = (at.sample as usize, at.frac);
-        let (z0, z1) = (self.rotation[i].z_axis, self.rotation[i + 1].z_axis);
-        (
-            z0 + (z1 - z0) * f,
-            self.origin[i].lerp(self.origin[i + 1], f),
-        )
-    }
-
     fn fill_simd(&mut self) {
         for i in 0..SAMPLES {
             let (r, t) = (Mat3A::from(self.rotation[i]), Vec3A::from(self.origin[i]));

@@ -31,7 +31,8 @@
 //! the contact point. Both sides give way, so surfaces flatten against each
 //! other. The thumb's contacts with the fingers are resolved on the skin
 //! instead ([`skin`]): both skins move to one interface between them, so a
-//! pinch's pads meet; the palm's skin is kept out of the thumb's there too. Objects are rigid: skin inside an object is pushed out to its
+//! pinch's pads meet; the palm's skin is kept out of the thumb's there
+//! too. Objects are rigid: skin inside an object is pushed out to its
 //! surface, vertex by vertex. Every step is continuous in the pose: a
 //! contact fades in over [`MARGIN`] before the spheres touch, and pairs at
 //! the edge of what is tested (culled by angles, beside a plane's disc) ease

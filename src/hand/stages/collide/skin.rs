@@ -45,7 +45,7 @@
 //! soft floor of folding. Allocates nothing per
 //! update.
 
-use glam::{Mat3, Vec3};
+use glam::{Mat3, Vec3, Vec3A};
 
 use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
@@ -334,8 +334,11 @@ impl Map {
         let (lo, hi) = (t0.max(self.s0).min(1.0), t1.min(1.0));
         let mut t = (t0 + (t1 - t0) * f).clamp(lo, hi);
         for _ in 0..STEPS {
-            let (axis, o) = table.axis(SweepPoint::at(t));
-            t = (t + axis.dot(p - o) / self.length).clamp(lo, hi);
+            // Only the sweep's direction and origin: the frame's other
+            // columns are needed once, at the end.
+            let at = SweepPoint::at(t);
+            let (axis, o) = (table.direction(at, Vec3A::Z), table.point(at, Vec3A::ZERO));
+            t = (t + axis.dot(Vec3A::from(p) - o) / self.length).clamp(lo, hi);
         }
         let (m, o): (Mat3, Vec3) = table.frame(SweepPoint::at(t));
         let q = p - o;
@@ -475,12 +478,10 @@ pub struct SkinContact {
     /// each digit: where it was at rest relative to that digit `(s, θ)`
     /// and the depth forgiven there.
     rest: Vec<[(f32, f32, f32); 5]>,
-    /// Each group's vertices in runs of at most [`CHUNK`], close together
-    /// at rest (`owned` is in Morton order of the rest positions): ranges
-    /// into `owned[group]`, group by group.
-    chunks: [Vec<(u32, u32)>; 6],
-    /// Scratch: each chunk's bounding sphere now (centre, radius), in the
-    /// order of `chunks`.
+    /// Scratch: the bounding sphere now (centre, radius) of each chunk of
+    /// [`CHUNK`] vertices of `owned` (each group is in Morton order of its
+    /// rest positions, so a chunk's vertices lie close together), group by
+    /// group.
     chunk_bounds: Vec<(Vec3, f32)>,
     /// Scratch: each vertex's push.
     push: Vec<Vec3>,
@@ -497,7 +498,7 @@ impl SkinContact {
         indices: &[u32],
         sweeps: &[Sweep; 5],
         bindings: &Bindings,
-        palm: &[u32],
+        palm: impl IntoIterator<Item = usize>,
     ) -> SkinContact {
         let n = rest.len();
         let mut owned: [Vec<u32>; 6] = Default::default();
@@ -652,9 +653,9 @@ impl SkinContact {
         for &v in owned[..PALM].iter().flatten() {
             mine[v as usize] = true;
         }
-        for &v in palm {
-            if !mine[v as usize] {
-                owned[PALM].push(v);
+        for v in palm {
+            if !mine[v] {
+                owned[PALM].push(v as u32);
             }
         }
         // Each group in Morton order of its rest positions, cut into chunks
@@ -684,13 +685,7 @@ impl SkinContact {
             row0 += list.len();
         }
         owned[PALM].sort_by_key(|&v| key(v));
-        let chunks: [Vec<(u32, u32)>; 6] = std::array::from_fn(|a| {
-            (0..owned[a].len())
-                .step_by(CHUNK)
-                .map(|i| (i as u32, (i + CHUNK).min(owned[a].len()) as u32))
-                .collect()
-        });
-        let chunk_count = chunks.iter().map(Vec::len).sum();
+        let chunk_count = owned.iter().map(|list| list.len().div_ceil(CHUNK)).sum();
         let mut rest_at = Vec::new();
         for (a, list) in owned.iter().enumerate() {
             for &v in list {
@@ -721,7 +716,6 @@ impl SkinContact {
             owned,
             own_s,
             rest: rest_at,
-            chunks,
             chunk_bounds: vec![(Vec3::ZERO, 0.0); chunk_count],
             push: vec![Vec3::ZERO; n],
             moved: 0,
@@ -784,23 +778,18 @@ impl SkinContact {
 
     /// Each chunk's bounding sphere at `positions`.
     fn bound_chunks(&mut self, positions: &[Vec3]) {
-        let mut bounds = self.chunk_bounds.iter_mut();
-        for (list, chunks) in self.owned.iter().zip(&self.chunks) {
-            for &(i0, i1) in chunks {
-                let vs = &list[i0 as usize..i1 as usize];
-                let (lo, hi) = vs.iter().map(|&v| positions[v as usize]).fold(
-                    (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-                    |(lo, hi), p| (lo.min(p), hi.max(p)),
-                );
-                let c = (lo + hi) * 0.5;
-                let r2 = vs
-                    .iter()
-                    .map(|&v| (positions[v as usize] - c).length_squared())
-                    .fold(0.0f32, f32::max);
-                if let Some(b) = bounds.next() {
-                    *b = (c, r2.sqrt());
-                }
-            }
+        let chunks = self.owned.iter().flat_map(|list| list.chunks(CHUNK));
+        for (vs, bound) in chunks.zip(&mut self.chunk_bounds) {
+            let (lo, hi) = vs.iter().map(|&v| positions[v as usize]).fold(
+                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                |(lo, hi), p| (lo.min(p), hi.max(p)),
+            );
+            let c = (lo + hi) * 0.5;
+            let r2 = vs
+                .iter()
+                .map(|&v| (positions[v as usize] - c).length_squared())
+                .fold(0.0f32, f32::max);
+            *bound = (c, r2.sqrt());
         }
     }
 
@@ -827,13 +816,13 @@ impl SkinContact {
                 };
                 let map = &self.maps[b];
                 let table = &posed.sweeps[b].table;
-                for (k, &(i0, i1)) in self.chunks[a].iter().enumerate() {
+                for (k, vs) in self.owned[a].chunks(CHUNK).enumerate() {
                     let spans = map.spans_near(self.chunk_bounds[c0 + k]);
                     if spans == 0 {
                         continue;
                     }
-                    for i in i0 as usize..i1 as usize {
-                        let v = self.owned[a][i];
+                    for (j, &v) in vs.iter().enumerate() {
+                        let i = k * CHUNK + j;
                         // Each stretch's push, averaged with the pushes as
                         // weights (continuous where two stretches meet).
                         let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
@@ -867,7 +856,7 @@ impl SkinContact {
                 }
             }
             row0 += self.owned[a].len();
-            c0 += self.chunks[a].len();
+            c0 += self.owned[a].len().div_ceil(CHUNK);
         }
         for owned in &self.owned {
             for &v in owned {
@@ -888,8 +877,24 @@ mod tests {
     use super::*;
     use crate::hand::{Hand, Side};
 
-    fn palm_of(h: &Hand) -> Vec<u32> {
-        h.palm().vertex_indices().map(|v| v as u32).collect()
+    fn contact_of(h: &Hand) -> SkinContact {
+        let rest = &h.rest_mesh().positions;
+        let palm = h.palm().vertex_indices();
+        SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings(), palm)
+    }
+
+    /// How far (metres) the rest radius `map` tabulates where `p` lies is
+    /// from `p`'s own distance to the axis (`table`: the map's sweep), the
+    /// least over the stretches that place it where the map is known;
+    /// `None` where none does.
+    fn map_error(map: &Map, table: &SweepTable, p: Vec3) -> Option<f32> {
+        (0..map.spans.len())
+            .filter_map(|s| map.place_in(table, p, s))
+            .filter(|pl| pl.fade >= 0.5)
+            .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
+            .filter(|((_, known), _)| *known >= 0.5)
+            .map(|((r, _), d)| (r - d).abs())
+            .reduce(f32::min)
     }
 
     /// Each digit's map gives its own skin back at rest: the radius it
@@ -902,22 +907,13 @@ mod tests {
         for side in [Side::Right, Side::Left] {
             let h = Hand::default_hand(side, 3000).unwrap();
             let rest = &h.rest_mesh().positions;
-            let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
+            let c = contact_of(&h);
             for (k, map) in c.maps.iter().enumerate() {
-                let mut err: Vec<f32> = Vec::new();
-                for &v in &c.owned[k] {
-                    let p = rest[v as usize];
-                    let best = (0..map.spans.len())
-                        .filter_map(|s| map.place_in(&h.sweeps()[k].table, p, s))
-                        .filter(|pl| pl.fade >= 0.5)
-                        .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
-                        .filter(|((_, known), _)| *known >= 0.5)
-                        .map(|((r, _), d)| (r - d).abs())
-                        .fold(f32::INFINITY, f32::min);
-                    if best.is_finite() {
-                        err.push(best);
-                    }
-                }
+                let table = &h.sweeps()[k].table;
+                let mut err: Vec<f32> = c.owned[k]
+                    .iter()
+                    .filter_map(|&v| map_error(map, table, rest[v as usize]))
+                    .collect();
                 assert!(
                     err.len() * 5 >= c.owned[k].len() * 4,
                     "{side:?} digit {k}: {} of {} placed",
@@ -954,8 +950,9 @@ mod tests {
         )))
         .unwrap();
         let rest = &h.rest_mesh().positions;
-        let c = SkinContact::new(rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
+        let c = contact_of(&h);
         for (k, map) in c.maps.iter().enumerate() {
+            let table = &h.sweeps()[k].table;
             let row_s = |i: usize| map.s0 + (map.s1 - map.s0) * i as f32 / (map.rows - 1) as f32;
             let round: Vec<f32> = (0..map.rows)
                 .filter(|&i| row_s(i) >= map.judge)
@@ -964,15 +961,7 @@ mod tests {
             let known = round.iter().sum::<f32>() / round.len() as f32;
             let mut err: Vec<f32> = c.owned[k]
                 .iter()
-                .filter_map(|&v| {
-                    (0..map.spans.len())
-                        .filter_map(|s| map.place_in(&h.sweeps()[k].table, rest[v as usize], s))
-                        .filter(|pl| pl.fade >= 0.5)
-                        .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
-                        .filter(|((_, known), _)| *known >= 0.5)
-                        .map(|((r, _), d)| (r - d).abs())
-                        .reduce(f32::min)
-                })
+                .filter_map(|&v| map_error(map, table, rest[v as usize]))
                 .collect();
             err.sort_by(f32::total_cmp);
             // The faces between them: each owned triangle's centroid.
@@ -982,14 +971,8 @@ mod tests {
                 .chunks_exact(3)
                 .filter(|t| t.iter().all(|v| mine.contains(v)))
                 .filter_map(|t| {
-                    let p = t.iter().map(|&v| rest[v as usize]).sum::<Vec3>() / 3.0;
-                    (0..map.spans.len())
-                        .filter_map(|s| map.place_in(&h.sweeps()[k].table, p, s))
-                        .filter(|pl| pl.fade >= 0.5)
-                        .map(|pl| (map.lookup(pl.s, pl.theta), pl.d))
-                        .filter(|((_, known), _)| *known >= 0.5)
-                        .map(|((r, _), d)| (r - d).abs())
-                        .reduce(f32::min)
+                    let centre = t.iter().map(|&v| rest[v as usize]).sum::<Vec3>() / 3.0;
+                    map_error(map, table, centre)
                 })
                 .collect();
             face.sort_by(f32::total_cmp);
@@ -1011,7 +994,7 @@ mod tests {
         h.set_preset("rest").unwrap();
         h.update();
         let rest = h.rest_mesh().positions.clone();
-        let mut c = SkinContact::new(&rest, h.indices(), h.sweeps(), h.bindings(), &palm_of(&h));
+        let mut c = contact_of(&h);
         let mut p = rest.clone();
         c.apply(h.posed(), &mut p);
         assert_eq!(c.moved(), 0);
