@@ -736,6 +736,6 @@ fn a_million_vertices_are_refused_over_the_documented_limit() {
         .collect();
     big.skin = None;
     big.uvs = None;
-    let e = Hand::from_mesh(big, h.joints, None).unwrap_err();
+    let e = Hand::from_rig(big, h.joints, None).unwrap_err();
     assert!(e.to_string().contains("at most 300000"), "{e}");
 }

@@ -22,7 +22,20 @@ fn hands() -> Vec<(&'static str, Hand)> {
             Hand::default_hand(Side::Left, 4000).unwrap(),
         ),
         ("webxr", Hand::from_glb(WEBXR).unwrap()),
+        // The same meshes with the skeleton found from the mesh alone.
+        ("webxr fitted", fitted(&Hand::from_glb(WEBXR).unwrap())),
+        (
+            "default fitted",
+            fitted(&Hand::default_hand(Side::Right, 4000).unwrap()),
+        ),
     ]
+}
+
+/// `h`'s rest mesh, stripped to positions and triangles, with the skeleton
+/// found from it.
+fn fitted(h: &Hand) -> Hand {
+    let m = h.rest_mesh();
+    Hand::from_mesh(&m.positions, &m.indices, None).unwrap()
 }
 
 fn v3(a: &[f32], i: usize) -> Vec3 {
@@ -214,7 +227,7 @@ fn a_mirrored_mesh_is_found_to_be_a_left_hand() {
     mesh.mirror_x();
     joints.mirror_x();
     assert_eq!(
-        Hand::from_mesh(mesh, joints, None).unwrap().side(),
+        Hand::from_rig(mesh, joints, None).unwrap().side(),
         Side::Left
     );
 }

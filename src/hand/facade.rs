@@ -10,11 +10,11 @@ use crate::geom::Frame;
 use crate::hand::baseline::skinning::{Method, Skinning};
 use crate::hand::error::HandError;
 use crate::hand::fit::presets::Fitter;
-use crate::hand::io::gltf_import;
-use crate::hand::model::default_hand;
+use crate::hand::io::{gltf_import, plain};
 use crate::hand::model::dof::{self, Pose, DOFS, DOF_COUNT, PRESET_NAMES};
 use crate::hand::model::mesh::{Material, Mesh};
 use crate::hand::model::skeleton::{RestJoints, Rig, Side, BONE_COUNT};
+use crate::hand::model::{default_hand, find_skeleton};
 use crate::hand::pipeline::{Options, Pipeline, Posed};
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::collide::{Collisions, Contact, Object, Settings, Shape};
@@ -63,8 +63,8 @@ impl Hand {
             mesh.mirror_x();
             joints.mirror_x();
         }
-        let mut hand = Hand::from_mesh(mesh, joints, Some(side))?;
-        // The creases are dormant at rest, so the positions from_mesh made
+        let mut hand = Hand::from_rig(mesh, joints, Some(side))?;
+        // The creases are dormant at rest, so the positions from_rig made
         // stand as they are.
         for crease in palm::default_creases() {
             let id = hand
@@ -76,23 +76,85 @@ impl Hand {
         Ok(hand)
     }
 
-    /// A rigged glTF 2.0 hand from the bytes of a `.glb` file.
+    /// A glTF 2.0 hand from the bytes of a `.glb` file: rigged, with its
+    /// own rig; without a skin, with the skeleton found from the mesh
+    /// ([`Hand::fit_skeleton`]).
     pub fn from_glb(bytes: &[u8]) -> Result<Hand, HandError> {
-        let imported = gltf_import::import_glb(bytes)?;
-        let mut hand = Hand::from_mesh(imported.mesh, imported.joints, imported.side_hint)?;
-        if let Some(m) = imported.material {
+        Hand::from_glb_with(bytes, false)
+    }
+
+    /// [`Hand::from_glb`], with the skeleton found from the mesh even when
+    /// the file has a rig (`fit_skeleton`); the file's skin weights are
+    /// kept for the skinning baselines.
+    pub fn from_glb_with(bytes: &[u8], fit_skeleton: bool) -> Result<Hand, HandError> {
+        let (mesh, material) = match gltf_import::import_glb(bytes) {
+            Ok(imported) if !fit_skeleton => {
+                let mut hand = Hand::from_rig(imported.mesh, imported.joints, imported.side_hint)?;
+                if let Some(m) = imported.material {
+                    hand.material = m;
+                }
+                return Ok(hand);
+            }
+            Ok(imported) => (imported.mesh, imported.material),
+            Err(HandError::NoSkin(_)) => gltf_import::import_glb_mesh(bytes)?,
+            Err(e) => return Err(e),
+        };
+        let mut hand = Hand::fit_skeleton(mesh, None)?;
+        if let Some(m) = material {
             hand.material = m;
         }
         Ok(hand)
     }
 
-    /// A hand from a mesh in its rest pose and the rest joint centres.
-    /// `side` is decided from the geometry when `None`.
+    /// A hand from a triangle mesh alone (`positions`, three `indices` a
+    /// triangle): one hand in any position and orientation, in metres,
+    /// centimetres or millimetres, fingers open or slightly curled. See
+    /// [`Hand::fit_skeleton`].
     pub fn from_mesh(
-        mesh: Mesh,
-        joints: RestJoints,
+        positions: &[Vec3],
+        indices: &[u32],
         side: Option<Side>,
     ) -> Result<Hand, HandError> {
+        let mesh = Mesh {
+            positions: positions.to_vec(),
+            indices: indices.to_vec(),
+            uvs: None,
+            skin: None,
+        };
+        Hand::fit_skeleton(mesh, side)
+    }
+
+    /// A hand from a Wavefront OBJ file's text ([`plain::read_obj`]).
+    pub fn from_obj(text: &str, side: Option<Side>) -> Result<Hand, HandError> {
+        Hand::fit_skeleton(plain::read_obj(text)?, side)
+    }
+
+    /// A hand from an STL file's bytes, binary or ASCII
+    /// ([`plain::read_stl`]).
+    pub fn from_stl(bytes: &[u8], side: Option<Side>) -> Result<Hand, HandError> {
+        Hand::fit_skeleton(plain::read_stl(bytes)?, side)
+    }
+
+    /// A hand from `mesh` with the skeleton determined from its surface
+    /// ([`find_skeleton`]): brought to metres first (from centimetres or
+    /// millimetres, judged by its size), then its 25 joints found; `side`
+    /// is decided from them when `None`. A mesh that is not one hand is a
+    /// [`HandError::NotAHand`] saying why.
+    pub fn fit_skeleton(mut mesh: Mesh, side: Option<Side>) -> Result<Hand, HandError> {
+        mesh.validate()?;
+        let k = find_skeleton::to_metres(&mesh.positions);
+        if k != 1.0 {
+            for p in &mut mesh.positions {
+                *p *= k;
+            }
+        }
+        let joints = find_skeleton::find_joints(&mesh.positions, &mesh.indices)?;
+        Hand::from_rig(mesh, joints, side)
+    }
+
+    /// A hand from a mesh in its rest pose and the rest joint centres.
+    /// `side` is decided from the geometry when `None`.
+    pub fn from_rig(mesh: Mesh, joints: RestJoints, side: Option<Side>) -> Result<Hand, HandError> {
         mesh.validate()?;
         let rig = Rig::new(&joints, side)?;
         let posed = Posed::rest(&rig);

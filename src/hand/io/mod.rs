@@ -7,5 +7,6 @@
 
 pub mod gltf_export;
 pub mod gltf_import;
+pub mod plain;
 pub mod state;
 pub mod track;

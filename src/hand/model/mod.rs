@@ -9,6 +9,7 @@
 
 pub mod default_hand;
 pub mod dof;
+pub mod find_skeleton;
 pub mod mesh;
 pub mod skeleton;
 #[cfg(test)]

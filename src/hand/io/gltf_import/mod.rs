@@ -55,6 +55,8 @@ mod read;
 mod rig;
 
 use glam::Vec3;
+use gltf::json::mesh::Semantic;
+use gltf::json::validation::Checked;
 
 use crate::hand::error::HandError;
 use crate::hand::model::mesh::{Material, Mesh, SkinWeights};
@@ -186,4 +188,73 @@ pub fn import_glb(bytes: &[u8]) -> Result<ImportedHand, HandError> {
         side_hint: rig.side,
         material: mesh::read_material(root, chosen.mesh),
     })
+}
+
+/// The mesh of a glTF 2.0 binary without a rig (or ignoring it): the node
+/// with the largest triangle mesh (the first of those on a tie), in world
+/// space, its primitives merged as [`import_glb`] merges them; no skin
+/// weights; the file's units (the caller brings it to metres). Returns its
+/// material as well.
+pub fn import_glb_mesh(bytes: &[u8]) -> Result<(Mesh, Option<Material>), HandError> {
+    let file = read::GlbFile::new(bytes)?;
+    let root = file.root();
+    let tree = nodes::NodeTree::new(root)?;
+    let mut best: Option<(usize, usize, u64)> = None;
+    for (i, node) in root.nodes.iter().enumerate() {
+        let Some(m) = node.mesh.map(|m| m.value()) else {
+            continue;
+        };
+        let Some(mesh) = root.meshes.get(m) else {
+            return Err(bad(format!(
+                "node {i} uses mesh {m}, which does not exist (the file has {})",
+                root.meshes.len()
+            )));
+        };
+        let vertices = mesh
+            .primitives
+            .iter()
+            .filter(|p| mesh::is_triangles(p))
+            .filter_map(|p| p.attributes.get(&Checked::Valid(Semantic::Positions)))
+            .filter_map(|a| root.accessors.get(a.value()))
+            .fold(0u64, |acc, a| acc.saturating_add(a.count.0));
+        if best.is_none_or(|(_, _, v)| vertices > v) {
+            best = Some((i, m, vertices));
+        }
+    }
+    let Some((node, m, vertices)) = best else {
+        return Err(HandError::NoMesh(if root.meshes.is_empty() {
+            "the file has no meshes".into()
+        } else {
+            "the file has meshes but no node places one".into()
+        }));
+    };
+    crate::hand::model::mesh::check_size(&format!("mesh {m}"), vertices, 0)?;
+    // Influences, if any, are read (any joint number) and dropped.
+    let raw = mesh::read_mesh(&file, m, usize::MAX)?;
+    let world = tree.global(node);
+    let positions: Vec<Vec3> = raw
+        .positions
+        .iter()
+        .map(|&p| world.transform_point3(p))
+        .collect();
+    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(HandError::NotFinite(format!(
+            "vertex {i} has position {} once node {node}'s transform is applied",
+            positions[i]
+        )));
+    }
+    let mut indices = raw.indices;
+    if world.determinant() < 0.0 {
+        for tri in indices.chunks_exact_mut(3) {
+            tri.swap(1, 2);
+        }
+    }
+    let mesh = Mesh {
+        positions,
+        indices,
+        uvs: raw.uvs,
+        skin: None,
+    };
+    mesh.validate()?;
+    Ok((mesh, mesh::read_material(root, m)))
 }
