@@ -163,8 +163,21 @@ function benchMesh(label, make) {
 
 function setupCosts() {
   const bytes = new Uint8Array(readFileSync(WEBXR));
-  const runs = { default: [], glb: [] };
+  const runs = { default: [], glb: [], fit: [], fitWebxr: [] };
+  // Meshes without a rig: the skeleton found from the surface, then bound.
+  const big = Hand.default({ resolution: 10000 });
+  const plain = { p: big.positions().slice(), ix: big.indices().slice(), n: big.vertexCount };
+  big.free();
+  const xr = Hand.fromGlb(bytes);
+  const plainXr = { p: xr.positions().slice(), ix: xr.indices().slice() };
+  xr.free();
   for (let i = 0; i < 5; i++) {
+    let f = performance.now();
+    Hand.fromMesh(plain.p, plain.ix).free();
+    runs.fit.push(performance.now() - f);
+    f = performance.now();
+    Hand.fromMesh(plainXr.p, plainXr.ix).free();
+    runs.fitWebxr.push(performance.now() - f);
     let t = performance.now();
     Hand.default().free();
     runs.default.push(performance.now() - t);
@@ -172,7 +185,17 @@ function setupCosts() {
     Hand.fromGlb(bytes).free();
     runs.glb.push(performance.now() - t);
   }
-  return { default: stats(runs.default), glb: stats(runs.glb), firstDefault: runs.default[0], firstGlb: runs.glb[0] };
+  return {
+    default: stats(runs.default),
+    glb: stats(runs.glb),
+    fit: stats(runs.fit),
+    fitWebxr: stats(runs.fitWebxr),
+    fitVertices: plain.n,
+    firstDefault: runs.default[0],
+    firstGlb: runs.glb[0],
+    firstFit: runs.fit[0],
+    firstFitWebxr: runs.fitWebxr[0],
+  };
 }
 
 async function firstFrame() {
@@ -249,6 +272,8 @@ const lines = [
   '| --- | --- | --- |',
   `| \`Hand.default()\` (7,500) | ${setup.default.median.toFixed(1)} ms | ${setup.firstDefault.toFixed(1)} ms |`,
   `| \`Hand.fromGlb(webxr)\` (1,360) | ${setup.glb.median.toFixed(1)} ms | ${setup.firstGlb.toFixed(1)} ms |`,
+  `| \`Hand.fromMesh()\`, the default hand's mesh without its rig (${setup.fitVertices.toLocaleString('en')}): skeleton found, then bound | ${setup.fit.median.toFixed(1)} ms | ${setup.firstFit.toFixed(1)} ms |`,
+  `| \`Hand.fromMesh()\`, the WebXR hand's mesh without its rig (1,360) | ${setup.fitWebxr.median.toFixed(1)} ms | ${setup.firstFitWebxr.toFixed(1)} ms |`,
   ...(page ? [`| the page's first drawn frame after load, headless Chromium | ${page.median.toFixed(0)} ms (of 3 loads) | |`] : []),
   '',
   `\`.wasm\`: ${wasm.length.toLocaleString('en')} bytes raw, ${gzipSync(wasm, { level: 9 }).length.toLocaleString('en')} gzip.`,

@@ -349,13 +349,28 @@ function defaultHand(side) {
   return Hand.default({ side, resolution: Number(resolutionEl.value) });
 }
 
-/** Loads a .glb from its bytes; on failure the previous hand stays. */
-async function loadGlb(file) {
+/**
+ * A hand from a file's bytes by its kind: a .glb (rigged, or fitted when it
+ * has no skin), an .obj or an .stl (the skeleton found from the mesh). The
+ * name's extension decides; without one, the bytes do.
+ */
+function handFromFile(name, bytes) {
+  const ext = /\.([a-z0-9]+)$/i.exec(name)?.[1]?.toLowerCase();
+  const head = new TextDecoder().decode(bytes.subarray(0, 5));
+  const kind = ext ?? (head.startsWith('glTF') ? 'glb' : head.startsWith('solid') ? 'stl' : 'obj');
+  if (kind === 'glb' || kind === 'gltf') return Hand.fromGlb(bytes);
+  if (kind === 'stl') return Hand.fromStl(bytes);
+  if (kind === 'obj') return Hand.fromObj(new TextDecoder().decode(bytes));
+  throw new Error(`.${kind} files are not hands this page reads: load a .glb, .obj or .stl`);
+}
+
+/** Loads a hand from a file; on failure the previous hand stays. */
+async function loadFile(file) {
   setLoading(`Loading ${file.name}…`);
   try {
     const bytes = new Uint8Array(await file.arrayBuffer());
     // Throws before anything changes when the file is not a usable hand.
-    const hand = Hand.fromGlb(bytes);
+    const hand = handFromFile(file.name, bytes);
     setHand(hand, file.name);
     toast(`Loaded ${file.name}: ${hand.vertexCount.toLocaleString('en')} vertices`);
   } catch (err) {
@@ -393,7 +408,7 @@ $('glb-input').addEventListener('change', (ev) => {
   const input = ev.target;
   const file = input.files?.[0];
   if (!file) return;
-  run(() => loadGlb(file)).finally(() => {
+  run(() => loadFile(file)).finally(() => {
     input.value = ''; // choosing the same file again fires change again
   });
 });
@@ -412,12 +427,12 @@ stage.addEventListener('drop', (ev) => {
   ev.preventDefault();
   dropHint.hidden = true;
   const file = ev.dataTransfer?.files?.[0];
-  if (file) run(() => loadGlb(file));
+  if (file) run(() => loadFile(file));
 });
 
 $('export').addEventListener('click', () =>
   run(() => {
-    const base = state.source === 'default' ? 'sweephand' : state.source.replace(/\.glb$/i, '');
+    const base = state.source === 'default' ? 'sweephand' : state.source.replace(/\.(glb|obj|stl)$/i, '');
     download(state.hand.toGlb({ skinned: true }), `${base}-${state.preset ?? 'posed'}.glb`);
   }),
 );

@@ -281,3 +281,69 @@ pub(crate) fn bytes(v: &JsValue, what: &str) -> Result<Vec<u8>, JsError> {
     })?;
     Ok(copy.unchecked_into::<js_sys::Uint8Array>().to_vec())
 }
+
+/// Whole numbers from a `Uint32Array`, any other typed array or an array
+/// (each a whole number in `0..2³²`), as `u32`. Errors name `what`.
+pub(crate) fn whole_numbers(v: &JsValue, what: &str) -> Result<Vec<u32>, JsError> {
+    if let Some(a) = v.dyn_ref::<js_sys::Uint32Array>() {
+        return Ok(a.to_vec());
+    }
+    let listy = is_array(v)? || js_sys::ArrayBuffer::is_view(v);
+    if !listy {
+        return Err(JsError::new(&format!(
+            "{what} must be an array of whole numbers or a Uint32Array, not {}",
+            if v.is_undefined() {
+                "undefined".into()
+            } else {
+                type_name(v)
+            }
+        )));
+    }
+    let n = get(v, &"length".into(), &format!("{what}.length"))?
+        .as_f64()
+        .unwrap_or(0.0);
+    if n > MAX_NUMBERS {
+        return Err(JsError::new(&format!(
+            "{what} has {n} numbers; no call takes more than {MAX_NUMBERS}"
+        )));
+    }
+    let ctor = js_sys::Float64Array::new_with_length(0).constructor();
+    let copy = Reflect::construct(&ctor, &js_sys::Array::of1(v))
+        .map_err(|e| JsError::new(&format!("{what} cannot be read as numbers: {}", said(&e))))?;
+    copy.unchecked_into::<js_sys::Float64Array>()
+        .to_vec()
+        .into_iter()
+        .enumerate()
+        .map(|(i, x)| {
+            if x.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(&x) {
+                Ok(x as u32)
+            } else {
+                Err(JsError::new(&format!(
+                    "{what}[{i}] is {}, not a whole number from 0",
+                    show(x)
+                )))
+            }
+        })
+        .collect()
+}
+
+/// The `side` option of `o` (an options object or nothing): `'left'`,
+/// `'right'`, or `None` when absent.
+pub(crate) fn side_field(o: &JsValue, call: &str) -> Result<Option<crate::hand::Side>, JsError> {
+    if !o.is_object() {
+        return Ok(None);
+    }
+    let s = get(o, &"side".into(), &format!("{call}'s option side"))?;
+    if s.is_undefined() {
+        return Ok(None);
+    }
+    let name = s
+        .as_string()
+        .ok_or_else(|| JsError::new("side must be 'left' or 'right'"))?;
+    crate::hand::Side::parse(&name).map(Some).ok_or_else(|| {
+        JsError::new(&format!(
+            "side must be 'left' or 'right', not {:?}",
+            clip(&name)
+        ))
+    })
+}

@@ -44,17 +44,8 @@ impl JsHand {
             )?;
         }
         if let Some(o) = options.filter(|o| o.is_object()) {
-            let s = get(&o, &"side".into(), "Hand.default's option side")?;
-            if !s.is_undefined() {
-                let name = s
-                    .as_string()
-                    .ok_or_else(|| JsError::new("side must be 'left' or 'right'"))?;
-                side = Side::parse(&name).ok_or_else(|| {
-                    JsError::new(&format!(
-                        "side must be 'left' or 'right', not {:?}",
-                        args::clip(&name)
-                    ))
-                })?;
+            if let Some(s) = args::side_field(o.as_ref(), "Hand.default")? {
+                side = s;
             }
             let r = get(&o, &"resolution".into(), "Hand.default's option resolution")?;
             if !r.is_undefined() {

@@ -16,37 +16,160 @@ export interface GlbOptions {
 }
 "#;
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS_IMPORT: &str = r#"
+/** Options for {@link Hand.fromGlb}. */
+export interface GlbImportOptions {
+  /**
+   * Find the skeleton from the mesh even when the file has a rig of its
+   * own (default false: a rigged file keeps its rig; a file without a skin
+   * is always fitted).
+   */
+  fitSkeleton?: boolean;
+}
+
+/** Options for {@link Hand.fromMesh}, {@link Hand.fromObj} and {@link Hand.fromStl}. */
+export interface MeshOptions {
+  /** `'left'` or `'right'`; found from the mesh when absent. */
+  side?: 'left' | 'right';
+}
+"#;
+
 #[wasm_bindgen]
 extern "C" {
     /// Options object for `Hand.toGlb`.
     #[wasm_bindgen(typescript_type = "GlbOptions")]
     pub type GlbOptions;
+    /// Options object for `Hand.fromGlb`.
+    #[wasm_bindgen(typescript_type = "GlbImportOptions")]
+    pub type GlbImportOptions;
+    /// Options object for `Hand.fromMesh`, `Hand.fromObj` and `Hand.fromStl`.
+    #[wasm_bindgen(typescript_type = "MeshOptions")]
+    pub type MeshOptions;
+}
+
+/// A file's bytes: a `Uint8Array` (or other view), an `ArrayBuffer` or an
+/// array of numbers; `call` names the function in the errors.
+fn file_bytes(bytes: &JsValue, call: &str) -> Result<Vec<u8>, JsError> {
+    if bytes.is_instance_of::<js_sys::ArrayBuffer>()
+        || js_sys::ArrayBuffer::is_view(bytes)
+        || args::is_array(bytes)?
+    {
+        args::bytes(bytes, "the file's bytes")
+    } else if bytes.is_string() {
+        Err(JsError::new(&format!(
+            "{call} takes the file's bytes (a Uint8Array or ArrayBuffer), not a path or URL: read or fetch the file first"
+        )))
+    } else {
+        Err(JsError::new(&format!(
+            "{call} takes the file's bytes: a Uint8Array or an ArrayBuffer"
+        )))
+    }
+}
+
+/// The `side` of a mesh's options, checked.
+fn mesh_side(
+    options: Option<MeshOptions>,
+    call: &str,
+) -> Result<Option<crate::hand::Side>, JsError> {
+    let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+    check_options(&o, call, &["side"], "{ side: 'left' }")?;
+    args::side_field(&o, call)
 }
 
 #[wasm_bindgen(js_class = Hand)]
 impl JsHand {
-    /// A rigged glTF 2.0 hand from the bytes of a `.glb` file. Joints may be
-    /// named as WebXR/OpenXR, Mixamo or VRM name them. Throws with a message
-    /// naming what is wrong for anything that is not a usable hand.
+    /// A glTF 2.0 hand from the bytes of a `.glb` file. A rigged file keeps
+    /// its rig (joints named as WebXR/OpenXR, Mixamo or VRM name them)
+    /// unless `{ fitSkeleton: true }`; a file whose mesh has no skin gets
+    /// the skeleton found from the mesh, as {@link Hand.fromMesh} finds it.
+    /// Throws with a message naming what is wrong for anything that is not
+    /// a usable hand.
     #[wasm_bindgen(js_name = fromGlb)]
     pub fn from_glb(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] bytes: JsValue,
+        options: Option<GlbImportOptions>,
     ) -> Result<JsHand, JsError> {
-        let data = if bytes.is_instance_of::<js_sys::ArrayBuffer>()
-            || js_sys::ArrayBuffer::is_view(&bytes)
-            || args::is_array(&bytes)?
-        {
-            args::bytes(&bytes, "the file's bytes")?
-        } else if bytes.is_string() {
-            return Err(JsError::new(
-                "fromGlb takes the file's bytes (a Uint8Array or ArrayBuffer), not a path or URL: read or fetch the file first",
-            ));
+        let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
+        check_options(&o, "fromGlb", &["fitSkeleton"], "{ fitSkeleton: true }")?;
+        let fit = if o.is_object() {
+            let v = get(&o, &"fitSkeleton".into(), "fromGlb's option fitSkeleton")?;
+            if v.is_undefined() {
+                false
+            } else {
+                v.as_bool().ok_or_else(|| {
+                    JsError::new(&format!(
+                        "fitSkeleton must be true or false, not {}",
+                        args::type_name(&v)
+                    ))
+                })?
+            }
         } else {
-            return Err(JsError::new(
-                "fromGlb takes the file's bytes: a Uint8Array or an ArrayBuffer",
-            ));
+            false
         };
-        Hand::from_glb(&data).map(JsHand::new).map_err(js_err)
+        let data = file_bytes(&bytes, "fromGlb")?;
+        Hand::from_glb_with(&data, fit)
+            .map(JsHand::new)
+            .map_err(js_err)
+    }
+
+    /// A hand from a triangle mesh alone: `positions` (x, y, z per vertex)
+    /// and `indices` (three per triangle, counter-clockwise seen from
+    /// outside), one hand in any position and orientation, in metres,
+    /// centimetres or millimetres (judged by its size), fingers open or
+    /// slightly curled. The skeleton (the 25 WebXR joints) is found from
+    /// the surface, and the side too unless `{ side }` is given. Duplicate
+    /// vertices and small holes are fine; a mesh that is not one hand (a
+    /// sphere, a cube, two hands, no triangles) throws saying why.
+    #[wasm_bindgen(js_name = fromMesh)]
+    pub fn from_mesh(
+        #[wasm_bindgen(unchecked_param_type = "Float32Array | ArrayLike<number>")]
+        positions: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Uint32Array | ArrayLike<number>")] indices: JsValue,
+        options: Option<MeshOptions>,
+    ) -> Result<JsHand, JsError> {
+        let side = mesh_side(options, "fromMesh")?;
+        let flat = args::numbers(&positions, "positions")?;
+        if flat.len() % 3 != 0 {
+            return Err(JsError::new(&format!(
+                "positions has {} numbers, not three a vertex",
+                flat.len()
+            )));
+        }
+        let points: Vec<glam::Vec3> = flat.chunks_exact(3).map(glam::Vec3::from_slice).collect();
+        let indices = args::whole_numbers(&indices, "indices")?;
+        if indices.len() % 3 != 0 {
+            return Err(JsError::new(&format!(
+                "indices has {} numbers, not three a triangle",
+                indices.len()
+            )));
+        }
+        Hand::from_mesh(&points, &indices, side)
+            .map(JsHand::new)
+            .map_err(js_err)
+    }
+
+    /// A hand from a Wavefront OBJ file's text (every object and group;
+    /// polygons are split into triangles), fitted as {@link Hand.fromMesh}
+    /// fits a mesh.
+    #[wasm_bindgen(js_name = fromObj)]
+    pub fn from_obj(text: JsValue, options: Option<MeshOptions>) -> Result<JsHand, JsError> {
+        let side = mesh_side(options, "fromObj")?;
+        let text = string_arg(&text, "fromObj's text (the file's contents)")?;
+        Hand::from_obj(&text, side).map(JsHand::new).map_err(js_err)
+    }
+
+    /// A hand from an STL file's bytes, binary or ASCII (its vertices,
+    /// repeated per triangle, are shared by position), fitted as
+    /// {@link Hand.fromMesh} fits a mesh.
+    #[wasm_bindgen(js_name = fromStl)]
+    pub fn from_stl(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] bytes: JsValue,
+        options: Option<MeshOptions>,
+    ) -> Result<JsHand, JsError> {
+        let side = mesh_side(options, "fromStl")?;
+        let data = file_bytes(&bytes, "fromStl")?;
+        Hand::from_stl(&data, side).map(JsHand::new).map_err(js_err)
     }
 
     /// The posed hand (as of the last `update()`) as a glTF 2.0 binary:

@@ -468,6 +468,74 @@ test('the WebXR hand loads through the file input; a broken file keeps it', { ti
   assertNoProblems();
 });
 
+test('an .obj dropped and an .stl picked load, the skeleton found from the mesh', { timeout: 90_000 }, async () => {
+  await page.getByTestId('glb-input').setInputFiles(WEBXR_GLB);
+  await page.waitForFunction(() => window.__sweephand.source === 'webxr-generic-hand-right.glb', null, { timeout: 20_000 });
+  await settle();
+  // The WebXR hand's mesh alone, as an OBJ file dropped on the view.
+  const rig = await page.evaluate(async () => {
+    const h = window.__sweephand.hand;
+    const p = h.positions();
+    const ix = h.indices();
+    const lines = [];
+    for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
+    for (let i = 0; i < ix.length; i += 3) lines.push(`f ${ix[i] + 1} ${ix[i + 1] + 1} ${ix[i + 2] + 1}`);
+    const dt = new DataTransfer();
+    dt.items.add(new File([lines.join('\n')], 'scan.obj', { type: 'model/obj' }));
+    const joints = Array.from(h.jointPositions());
+    document.getElementById('stage').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    return joints;
+  });
+  await page.waitForFunction(() => window.__sweephand.source === 'scan.obj' || window.__sweephand.lastError, null, { timeout: 20_000 });
+  await settle();
+  assert.equal(await lastError(), null);
+  const fitted = await page.evaluate(() => ({
+    n: window.__sweephand.hand.vertexCount,
+    joints: Array.from(window.__sweephand.hand.jointPositions()),
+    side: window.__sweephand.hand.side,
+  }));
+  assert.equal(fitted.n, 1360);
+  assert.equal(fitted.side, 'right');
+  let worst = 0;
+  for (let j = 0; j < rig.length; j += 3) {
+    worst = Math.max(worst, Math.hypot(fitted.joints[j] - rig[j], fitted.joints[j + 1] - rig[j + 1], fitted.joints[j + 2] - rig[j + 2]));
+  }
+  assert.ok(worst < 0.010, `a fitted joint is ${(worst * 1e3).toFixed(1)} mm from the rig's`);
+  assert.match(await page.getByTestId('status').textContent(), /\(scan\.obj\)/);
+  // The fitted skeleton, shown by the overlay, on a fist.
+  await page.getByTestId('overlay-skeleton').check();
+  await page.getByTestId('preset-fist').click();
+  await settle();
+  await page.locator('#view').screenshot({ path: join(SHOTS, 'fitted-obj-fist.png') });
+  await page.getByTestId('overlay-skeleton').uncheck();
+  // An ASCII STL of the same mesh through the file picker.
+  const text = ['solid scan'];
+  const mesh = await page.evaluate(() => {
+    const h = window.__sweephand.hand;
+    h.setPreset('rest');
+    h.update();
+    return { p: Array.from(h.positions()), ix: Array.from(h.indices()) };
+  });
+  for (let t = 0; t < mesh.ix.length; t += 3) {
+    text.push('facet normal 0 0 0', 'outer loop');
+    for (let c = 0; c < 3; c++) {
+      const v = mesh.ix[t + c];
+      text.push(`vertex ${mesh.p[3 * v]} ${mesh.p[3 * v + 1]} ${mesh.p[3 * v + 2]}`);
+    }
+    text.push('endloop', 'endfacet');
+  }
+  text.push('endsolid scan');
+  await page.getByTestId('glb-input').setInputFiles({ name: 'scan.stl', mimeType: 'model/stl', buffer: Buffer.from(text.join('\n')) });
+  await page.waitForFunction(() => window.__sweephand.source === 'scan.stl' || window.__sweephand.lastError, null, { timeout: 20_000 });
+  assert.equal(await lastError(), null);
+  assert.equal(await page.evaluate(() => window.__sweephand.hand.vertexCount), 1159, 'the STL shares its vertices by position');
+  // A file of another kind says so, and the hand stays.
+  await page.getByTestId('glb-input').setInputFiles({ name: 'notes.txt', mimeType: 'text/plain', buffer: Buffer.from('hello') });
+  await page.waitForFunction(() => window.__sweephand.lastError, null, { timeout: 10_000 });
+  assert.match(await lastError(), /\.txt files are not hands this page reads/);
+  assert.equal(await page.evaluate(() => window.__sweephand.source), 'scan.stl');
+});
+
 test('a .glb dropped on the view loads', { timeout: 60_000 }, async () => {
   await page.getByTestId('preset-fist').click();
   await settle();
