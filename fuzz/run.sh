@@ -7,7 +7,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 secs="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(glb_import decode_state api_sequence)
+[ ${#targets[@]} -eq 0 ] && targets=(glb_import decode_state api_sequence mesh_import)
 # The test fixtures (the WebXR hand) are import seeds too.
 seeds=../tests/fixtures
 for t in "${targets[@]}"; do

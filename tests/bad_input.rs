@@ -648,10 +648,18 @@ fn duplicate_triangles_change_nothing() {
 
 #[test]
 fn files_without_a_usable_skin_are_refused() {
-    let (mut b, _, _) = webxr_file();
+    // A mesh with no skin is no error: its skeleton is found from the mesh
+    // (tests/find_skeleton.rs checks how well).
+    let (mut b, _, joints) = webxr_file();
     b.skin_joints = None;
-    let e = refused("a mesh with no skin", &b.build(), &["no skin"]);
-    assert!(matches!(e, HandError::NoSkin(_)));
+    let h = Hand::from_glb(&b.build()).expect("a mesh with no skin gets its skeleton found");
+    let worst = joints
+        .positions
+        .iter()
+        .zip(h.rig().rest_joints.positions.iter())
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 0.01, "a found joint is {worst} m from the rig's");
     let (mut b, _, _) = webxr_file();
     b.nodes[0].name = "root".into();
     b.nodes[16].name = "Bone.016".into();
@@ -690,6 +698,63 @@ fn a_cube_is_not_a_hand() {
     p.weights = Some(vec![[1.0, 0.0, 0.0, 0.0]; 8]);
     let e = refused("a cube", &b.build(), &["not a hand"]);
     assert!(matches!(e, HandError::NotAHand(_)), "{e}");
+    // Without its skin, the skeleton is looked for on the mesh, and not found.
+    b.skin_joints = None;
+    let e = refused("a cube with no skin", &b.build(), &["not a hand"]);
+    assert!(matches!(e, HandError::NotAHand(_)), "{e}");
+}
+
+/// OBJ and STL files that are broken, empty, out of range, not finite or
+/// too large are refused saying so.
+#[test]
+fn broken_obj_and_stl_files_are_refused() {
+    let obj = |text: &str, phrases: &[&str]| {
+        let e = Hand::from_obj(text, None).unwrap_err().to_string();
+        for p in phrases {
+            assert!(e.contains(p), "OBJ {text:?}: {e:?} does not say {p:?}");
+        }
+    };
+    obj("", &["no faces"]);
+    obj("v 0 0 0\nv 1 0 0\n", &["no faces"]);
+    obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", &["OBJ"]);
+    obj("v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n", &["finite"]);
+    obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &["not a hand"]);
+    obj("v a b c\nf 1 2 3\n", &["OBJ"]);
+    let stl = |bytes: &[u8], phrases: &[&str]| {
+        let e = Hand::from_stl(bytes, None).unwrap_err().to_string();
+        for p in phrases {
+            assert!(
+                e.contains(p),
+                "STL of {} bytes: {e:?} does not say {p:?}",
+                bytes.len()
+            );
+        }
+    };
+    stl(&[], &["STL"]);
+    stl(
+        b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\n",
+        &["STL"],
+    );
+    // A binary header that claims a billion triangles.
+    let mut huge = vec![0u8; 84];
+    huge[80..84].copy_from_slice(&1_000_000_000u32.to_le_bytes());
+    stl(&huge, &["too large"]);
+    // Claims two triangles, holds one.
+    let mut short = vec![0u8; 84 + 50];
+    short[80..84].copy_from_slice(&2u32.to_le_bytes());
+    stl(&short, &["STL"]);
+    // One triangle, with an infinite corner.
+    let mut inf = vec![0u8; 84 + 50];
+    inf[80..84].copy_from_slice(&1u32.to_le_bytes());
+    inf[84 + 12..84 + 16].copy_from_slice(&f32::INFINITY.to_le_bytes());
+    let e = Hand::from_stl(&inf, None).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            HandError::NotFinite(_) | HandError::NotAHand(_) | HandError::InvalidArgument(_)
+        ),
+        "{e}"
+    );
 }
 
 #[test]

@@ -116,7 +116,8 @@ impl JsHand {
     /// A hand from a triangle mesh alone: `positions` (x, y, z per vertex)
     /// and `indices` (three per triangle, counter-clockwise seen from
     /// outside), one hand in any position and orientation, in metres,
-    /// centimetres or millimetres (judged by its size), fingers open or
+    /// centimetres or millimetres (judged by its size; a model of no unit
+    /// is scaled to a hand's size), fingers open or
     /// slightly curled. The skeleton (the 25 WebXR joints) is found from
     /// the surface, and the side too unless `{ side }` is given. Duplicate
     /// vertices and small holes are fine; a mesh that is not one hand (a
@@ -153,7 +154,10 @@ impl JsHand {
     /// polygons are split into triangles), fitted as {@link Hand.fromMesh}
     /// fits a mesh.
     #[wasm_bindgen(js_name = fromObj)]
-    pub fn from_obj(text: JsValue, options: Option<MeshOptions>) -> Result<JsHand, JsError> {
+    pub fn from_obj(
+        #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+        options: Option<MeshOptions>,
+    ) -> Result<JsHand, JsError> {
         let side = mesh_side(options, "fromObj")?;
         let text = string_arg(&text, "fromObj's text (the file's contents)")?;
         Hand::from_obj(&text, side).map(JsHand::new).map_err(js_err)

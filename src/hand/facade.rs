@@ -137,7 +137,8 @@ impl Hand {
 
     /// A hand from `mesh` with the skeleton determined from its surface
     /// ([`find_skeleton`]): brought to metres first (from centimetres or
-    /// millimetres, judged by its size), then its 25 joints found; `side`
+    /// millimetres, judged by its size; a model of no unit is scaled to a
+    /// hand's size), then its 25 joints found; `side`
     /// is decided from them when `None`. A mesh that is not one hand is a
     /// [`HandError::NotAHand`] saying why.
     pub fn fit_skeleton(mut mesh: Mesh, side: Option<Side>) -> Result<Hand, HandError> {

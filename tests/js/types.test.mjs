@@ -60,6 +60,12 @@ async function main(bytes: Uint8Array, url: URL, mod: WebAssembly.Module, res: R
   console.log(contacts, part, dbg.spheres, glb.length, fold);
   const other: Hand = Hand.fromGlb(bytes);
   other.free();
+  const fitted: Hand = Hand.fromGlb(bytes, { fitSkeleton: true });
+  const plain: Hand = Hand.fromMesh(new Float32Array(9), new Uint32Array([0, 1, 2]), { side: 'left' });
+  const fromArrays: Hand = Hand.fromMesh([0, 0, 0], [0, 0, 0]);
+  const obj: Hand = Hand.fromObj('v 0 0 0', { side: 'right' });
+  const stl: Hand = Hand.fromStl(bytes);
+  for (const h of [fitted, plain, fromArrays, obj, stl]) h.free();
   hand.free();
   console.log(side, n, p, nn, i, j, clamped, limits, a, hand.dofNames(), hand.presetNames());
 }
@@ -67,6 +73,10 @@ void main;
 
 // @ts-expect-error: side is 'left' | 'right'
 Hand.default({ side: 'middle' });
+// @ts-expect-error: fitSkeleton is a boolean
+Hand.fromGlb(new Uint8Array(0), { fitSkeleton: 'yes' });
+// @ts-expect-error: fromObj takes the file's text
+Hand.fromObj(new Uint8Array(0));
 `;
 
 // `using` and Symbol.dispose, for a program whose lib declares them (what

@@ -132,7 +132,51 @@ impl Surface {
             ));
         }
         edges.sort_unstable();
+        // An edge one triangle uses is on the border of a hole (an open
+        // wrist, a gap in a scan): each hole is capped, for distances, by a
+        // vertex at its centre joined to its border, so that going round
+        // the hole is no longer than going across it.
+        let border: Vec<(u32, u32)> = edges
+            .chunk_by(|a, b| a == b)
+            .filter(|run| run.len() == 1)
+            .map(|run| run[0])
+            .collect();
         edges.dedup();
+        let mut group: Vec<u32> = (0..points.len() as u32).collect();
+        fn root(group: &mut [u32], mut v: u32) -> u32 {
+            while group[v as usize] != v {
+                group[v as usize] = group[group[v as usize] as usize];
+                v = group[v as usize];
+            }
+            v
+        }
+        for &(a, b) in &border {
+            let (ra, rb) = (root(&mut group, a), root(&mut group, b));
+            group[ra.max(rb) as usize] = ra.min(rb);
+        }
+        let mut holes: HashMap<u32, Vec<u32>> = HashMap::new();
+        for &(a, b) in &border {
+            for v in [a, b] {
+                let r = root(&mut group, v);
+                holes.entry(r).or_default().push(v);
+            }
+        }
+        let mut holes: Vec<Vec<u32>> = holes.into_values().collect();
+        holes.sort();
+        for mut rim in holes {
+            rim.sort_unstable();
+            rim.dedup();
+            if rim.len() < 3 {
+                continue;
+            }
+            let c = points.len() as u32;
+            points.push(rim.iter().map(|&v| points[v as usize]).sum::<Vec3>() / rim.len() as f32);
+            for v in rim {
+                edges.push((v, c));
+                edges.push((c, v));
+            }
+        }
+        edges.sort_unstable();
         let n = points.len();
         let mut start = vec![0u32; n + 1];
         for &(a, _) in &edges {
@@ -375,9 +419,9 @@ struct Ring {
 }
 
 /// The (up to) six extremities of a hand's surface `piece` (welded
-/// vertices), the geodesic distance from each, and the distance from the
-/// vertex nearest the piece's centroid, from which they are found.
-fn extremities(s: &Surface, piece: &[u32]) -> (Vec<u32>, Vec<Vec<f32>>, Vec<f32>) {
+/// vertices), traced, and the geodesic distance from the vertex nearest
+/// the piece's centroid, from which they are found.
+fn extremities(s: &Surface, piece: &[u32]) -> (Vec<DigitTrace>, Vec<f32>) {
     let centroid = piece.iter().map(|&v| s.points[v as usize]).sum::<Vec3>() / piece.len() as f32;
     let c = *piece
         .iter()
@@ -389,8 +433,7 @@ fn extremities(s: &Surface, piece: &[u32]) -> (Vec<u32>, Vec<Vec<f32>>, Vec<f32>
         .unwrap();
     let d0 = s.geodesic(c);
     let mut claimed = vec![false; s.points.len()];
-    let mut tips = Vec::new();
-    let mut dists = Vec::new();
+    let mut traces = Vec::new();
     for _ in 0..6 {
         let Some(&e) = piece
             .iter()
@@ -399,17 +442,18 @@ fn extremities(s: &Surface, piece: &[u32]) -> (Vec<u32>, Vec<Vec<f32>>, Vec<f32>
         else {
             break;
         };
-        let de = s.geodesic(e);
-        let delta = 0.25 * d0[e as usize];
+        let t = trace(s, e, s.geodesic(e), d0[e as usize]);
+        // A wide end (the wrist's, cut flat) claims the breadth of its
+        // cut, so that its far rim is not taken for another end.
+        let delta = (0.25 * d0[e as usize]).max(2.5 * t.radius);
         for &v in piece {
-            if d0[v as usize] + de[v as usize] <= d0[e as usize] + delta {
+            if d0[v as usize] + t.dist[v as usize] <= d0[e as usize] + delta {
                 claimed[v as usize] = true;
             }
         }
-        tips.push(e);
-        dists.push(de);
+        traces.push(t);
     }
-    (tips, dists, d0)
+    (traces, d0)
 }
 
 /// Eigenvalues (ascending) and unit eigenvectors of a symmetric 3×3 matrix
@@ -507,11 +551,14 @@ fn trace(s: &Surface, tip: u32, dist: Vec<f32>, reach: f32) -> DigitTrace {
 
 use crate::hand::model::skeleton::{Digit, JointId, RestJoints, JOINT_COUNT};
 
-/// The factor (1, 0.01 or 0.001) that brings a hand mesh measured in
-/// metres, centimetres or millimetres to metres: the one that makes its
-/// bounding box's diagonal nearest a hand's (about 0.25 m).
+/// The factor that brings a hand mesh to metres: 1, 0.01 or 0.001 for one
+/// measured in metres, centimetres or millimetres (the one that makes its
+/// bounding box's diagonal nearest a hand's, about 0.25 m); a mesh that
+/// none of those makes hand-sized (its diagonal 0.08–0.8 m: a model
+/// normalised to unit size, say) is scaled to that diagonal.
 #[must_use]
 pub fn to_metres(positions: &[Vec3]) -> f32 {
+    const HAND: f32 = 0.25;
     let lo = positions
         .iter()
         .copied()
@@ -524,15 +571,20 @@ pub fn to_metres(positions: &[Vec3]) -> f32 {
     if !size.is_finite() || size <= 0.0 {
         return 1.0;
     }
-    [1.0f32, 0.01, 0.001]
+    let unit = [1.0f32, 0.01, 0.001]
         .into_iter()
         .min_by(|a, b| {
-            (size * a / 0.25)
+            (size * a / HAND)
                 .ln()
                 .abs()
-                .total_cmp(&(size * b / 0.25).ln().abs())
+                .total_cmp(&(size * b / HAND).ln().abs())
         })
-        .unwrap_or(1.0)
+        .unwrap_or(1.0);
+    if (0.08..=0.8).contains(&(size * unit)) {
+        unit
+    } else {
+        HAND / size
+    }
 }
 
 /// The standard digit, tip to base (millimetres; only the proportions
@@ -613,18 +665,13 @@ pub fn find_joints(positions: &[Vec3], indices: &[u32]) -> Result<RestJoints, Ha
             )));
         }
     }
-    let (tips, dists, d0) = extremities(&s, piece);
-    if tips.len() < 6 {
+    let (mut traces, d0) = extremities(&s, piece);
+    if traces.len() < 6 {
         return Err(HandError::NotAHand(format!(
             "its surface has {} ends, and a hand has six (five digits and the wrist)",
-            tips.len()
+            traces.len()
         )));
     }
-    let mut traces: Vec<DigitTrace> = tips
-        .iter()
-        .zip(dists)
-        .map(|(&e, de)| trace(&s, e, de, d0[e as usize]))
-        .collect();
     let wi = (0..traces.len())
         .max_by(|&a, &b| traces[a].radius.total_cmp(&traces[b].radius))
         .unwrap();
