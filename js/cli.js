@@ -5,12 +5,22 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import init, { Hand } from './node.js';
 
+/** A hand from a file, by its extension: .obj and .stl are fitted, anything else is read as .glb. */
+function readHand(path) {
+  const bytes = readFileSync(path);
+  if (/\.obj$/i.test(path)) return Hand.fromObj(bytes.toString('utf8'));
+  if (/\.stl$/i.test(path)) return Hand.fromStl(bytes);
+  return Hand.fromGlb(bytes);
+}
+
 const USAGE = `Usage: sweephand [options] --out FILE.glb
 
 Poses a hand and writes it as a glTF 2.0 binary.
 
 The hand (default: the built-in hand, right side, 7,500 vertices):
-  --hand FILE.glb        a rigged glTF hand to pose instead
+  --hand FILE            a hand mesh to pose instead: a rigged .glb keeps its
+                         rig; an unskinned .glb, an .obj or an .stl gets its
+                         skeleton found from the mesh
   --side left|right      side of the built-in hand
   --resolution N         vertex count of the built-in hand (1000 to 200000)
 
@@ -118,7 +128,7 @@ async function main(argv) {
   let hand;
   try {
     hand = o.hand !== undefined
-      ? Hand.fromGlb(readFileSync(o.hand))
+      ? readHand(o.hand)
       : Hand.default({ side: o.side ?? 'right', resolution: o.resolution ? Number(o.resolution) : 7500 });
   } catch (e) {
     console.error(`sweephand: ${o.hand ?? 'the built-in hand'}: ${e.message}`);

@@ -89,6 +89,35 @@ test('poses by preset, state string and JSON file, and writes valid glb files', 
   posed.free();
 });
 
+test('--hand takes an .obj or .stl and finds its skeleton', async () => {
+  const src = Hand.fromGlb(readFileSync(WEBXR));
+  const p = src.positions();
+  const ix = src.indices();
+  const lines = [];
+  for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
+  for (let i = 0; i < ix.length; i += 3) lines.push(`f ${ix[i] + 1} ${ix[i + 1] + 1} ${ix[i + 2] + 1}`);
+  writeFileSync(join(dir, 'scan.obj'), lines.join('\n'));
+  const stl = ['solid scan'];
+  for (let t = 0; t < ix.length; t += 3) {
+    stl.push('facet normal 0 0 0', 'outer loop');
+    for (let c = 0; c < 3; c++) stl.push(`vertex ${p[3 * ix[t + c]]} ${p[3 * ix[t + c] + 1]} ${p[3 * ix[t + c] + 2]}`);
+    stl.push('endloop', 'endfacet');
+  }
+  writeFileSync(join(dir, 'scan.stl'), stl.concat('endsolid scan').join('\n'));
+  src.free();
+  for (const file of ['scan.obj', 'scan.stl']) {
+    const out = join(dir, `${file}.glb`);
+    const r = run('--hand', join(dir, file), '--preset', 'fist', '--skinned', '-o', out);
+    assert.equal(r.status, 0, `${file}: ${r.stderr}`);
+    const report = await validator.validateBytes(new Uint8Array(readFileSync(out)));
+    assert.equal(report.issues.numErrors + report.issues.numWarnings, 0, file);
+  }
+  writeFileSync(join(dir, 'ball.obj'), 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n');
+  const r = run('--hand', join(dir, 'ball.obj'), '-o', join(dir, 'ball.glb'));
+  assert.equal(r.status, 1);
+  assert.match(r.stderr, /ball\.obj: the mesh is not a hand/);
+});
+
 test('--skinned=false writes no skin, --skinned=true one', () => {
   for (const [flag, skinned] of [['--skinned=false', false], ['--skinned=no', false], ['--skinned=true', true], ['--skinned', true]]) {
     const out = join(dir, `flag-${flag.replace(/\W/g, '')}.glb`);
