@@ -62,7 +62,7 @@ fn left_hand_and_resolution_options() {
 
 #[wasm_bindgen_test]
 fn rest_preset_gives_back_the_webxr_mesh() {
-    let mut h = JsHand::from_glb(bytes(WEBXR)).unwrap();
+    let mut h = JsHand::from_glb(bytes(WEBXR), None).unwrap();
     assert_eq!(h.vertex_count(), 1360);
     let rest = h.positions().to_vec();
     h.set_preset("fist".into()).unwrap();
@@ -108,10 +108,10 @@ fn angles_clamp_and_bad_values_leave_the_hand_unchanged() {
 
 #[wasm_bindgen_test]
 fn broken_glb_is_a_clear_error() {
-    let e = message(JsHand::from_glb(bytes(&[1, 2, 3])).err().unwrap());
+    let e = message(JsHand::from_glb(bytes(&[1, 2, 3]), None).err().unwrap());
     assert!(e.contains("glb"), "{e}");
     let e = message(
-        JsHand::from_glb(bytes(&WEBXR[..WEBXR.len() / 2]))
+        JsHand::from_glb(bytes(&WEBXR[..WEBXR.len() / 2]), None)
             .err()
             .unwrap(),
     );
@@ -152,4 +152,40 @@ fn contacts_objects_and_options_inside_wasm() {
         e.contains("the preset name must be a string, not number"),
         "{e}"
     );
+}
+
+/// The skeleton found from the WebXR hand's mesh alone, in wasm: the
+/// joints lie near the rig's and the hand poses.
+#[wasm_bindgen_test]
+fn a_plain_mesh_gets_its_skeleton_found() {
+    let rigged = JsHand::from_glb(bytes(WEBXR), None).unwrap();
+    let positions = js_sys::Float32Array::from(rigged.positions().to_vec().as_slice());
+    let indices = js_sys::Uint32Array::from(rigged.indices().to_vec().as_slice());
+    let mut h = JsHand::from_mesh(positions.into(), indices.into(), None).unwrap();
+    assert_eq!(h.side(), "right");
+    let (a, b) = (
+        rigged.joint_positions().to_vec(),
+        h.joint_positions().to_vec(),
+    );
+    let worst = a
+        .chunks_exact(3)
+        .zip(b.chunks_exact(3))
+        .map(|(p, q)| {
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        })
+        .fold(0.0f32, f32::max);
+    assert!(worst < 0.01, "a found joint is {worst} m from the rig's");
+    h.set_preset("fist".into()).unwrap();
+    h.update();
+    assert!(h.positions().to_vec().iter().all(|x| x.is_finite()));
+    let e = message(
+        JsHand::from_mesh(
+            js_sys::Float32Array::new_with_length(9).into(),
+            js_sys::Uint32Array::from(&[0u32, 1, 2][..]).into(),
+            None,
+        )
+        .err()
+        .unwrap(),
+    );
+    assert!(e.contains("not a hand"), "{e}");
 }

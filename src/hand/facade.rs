@@ -115,6 +115,19 @@ impl Hand {
         indices: &[u32],
         side: Option<Side>,
     ) -> Result<Hand, HandError> {
+        // Checked here so that the message names the arguments, not a file.
+        if indices.len() % 3 != 0 {
+            return Err(HandError::InvalidArgument(format!(
+                "{} indices are not three a triangle",
+                indices.len()
+            )));
+        }
+        if let Some(i) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+            return Err(HandError::InvalidArgument(format!(
+                "index {i} is out of range for {} vertices",
+                positions.len()
+            )));
+        }
         let mesh = Mesh {
             positions: positions.to_vec(),
             indices: indices.to_vec(),

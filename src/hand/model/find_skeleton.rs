@@ -52,6 +52,7 @@
 use glam::Vec3;
 
 use crate::hand::error::HandError;
+use crate::hand::model::skeleton::{Digit, JointId, RestJoints, JOINT_COUNT};
 
 /// The mesh's surface as a graph of welded vertices.
 #[derive(Debug, Clone)]
@@ -549,8 +550,6 @@ fn trace(s: &Surface, tip: u32, dist: Vec<f32>, reach: f32) -> DigitTrace {
     }
 }
 
-use crate::hand::model::skeleton::{Digit, JointId, RestJoints, JOINT_COUNT};
-
 /// The factor that brings a hand mesh to metres: 1, 0.01 or 0.001 for one
 /// measured in metres, centimetres or millimetres (the one that makes its
 /// bounding box's diagonal nearest a hand's, about 0.25 m); a mesh that
@@ -596,6 +595,13 @@ struct Standard {
     pad: f32,
     bones: &'static [f32],
     web: f32,
+}
+
+impl Standard {
+    /// The bones from the tip joint to the MCP (all but the metacarpal).
+    fn to_mcp(&self) -> &'static [f32] {
+        &self.bones[..self.bones.len() - 1]
+    }
 }
 
 fn standard(d: Digit) -> Standard {
@@ -746,11 +752,8 @@ pub fn find_joints(positions: &[Vec3], indices: &[u32]) -> Result<RestJoints, Ha
     // less. The thumb keeps its own.
     let scale_of = |k: usize| {
         let st = standard(Digit::ALL[k]);
-        let free = st.bones.len() - usize::from(k > 0);
-        let free = free.min(if k == 0 { 2 } else { 3 });
-        let bones = &st.bones[..free];
-        lines[order[k]].2
-            / (st.pad + bones[..free - 1].iter().sum::<f32>() + st.web * bones[free - 1])
+        let (last, rest) = st.to_mcp().split_last().expect("a digit has bones");
+        lines[order[k]].2 / (st.pad + rest.iter().sum::<f32>() + st.web * last)
     };
     let k_hand = (1..5).map(scale_of).sum::<f32>() / 4.0;
     let mut joints = [Vec3::ZERO; JOINT_COUNT];
@@ -760,9 +763,7 @@ pub fn find_joints(positions: &[Vec3], indices: &[u32]) -> Result<RestJoints, Ha
         let st = standard(digit);
         let (line, dir, _) = &lines[i];
         let js = digit.joints();
-        // Bones from the tip joint down to the MCP (the CMCs are placed
-        // from the wrist).
-        let bones = &st.bones[..if digit == Digit::Thumb { 2 } else { 3 }];
+        let bones = st.to_mcp();
         let scale = if digit == Digit::Thumb {
             scale_of(0)
         } else {
