@@ -1,6 +1,6 @@
 //! The [`Hand`] a caller holds: a skin mesh bound to five control sweeps,
 //! posed by named DOFs. It makes hands (the default hand, glTF, a mesh and
-//! its joints), keeps the angles, presets, options, objects, palm lines and
+//! its joints, a mesh alone with its skeleton found), keeps the angles, presets, options, objects, palm lines and
 //! the pose-sharing state, and hands each update to the
 //! [`crate::hand::pipeline`].
 

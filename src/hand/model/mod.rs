@@ -6,6 +6,7 @@
 //! - [`dof`]: degrees of freedom, anatomical limits and preset tables.
 //! - [`mesh`]: triangle meshes, their materials, skin weights and normals.
 //! - [`default_hand`]: the procedurally generated default hand.
+//! - [`find_skeleton`]: the skeleton determined from a mesh that has none.
 
 pub mod default_hand;
 pub mod dof;
