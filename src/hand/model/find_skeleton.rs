@@ -26,7 +26,7 @@
 //! rings round the digit; the centre of the circle that fits each (the
 //! centroid of a whole ring, and still the axis where a hole leaves only an
 //! arc) traces the digit's axis, the ring's mean radius its thickness.
-//! Where a ring grows [`WIDER`] than the digit, it has reached the palm:
+//! Where a ring grows 1.4 times as wide as the digit, it has reached the palm:
 //! that is the digit's base.
 //!
 //! **Joints.** The joints lie along the centreline, continued straight past
