@@ -131,17 +131,12 @@ pub(crate) fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {
     })
 }
 
-/// Numbers from a `Float32Array`, any other typed array, an array or an
-/// array-like, as `f32` (entries that are not numbers read as NaN, which the
-/// callers refuse). Errors name `what`.
-pub(crate) fn numbers(v: &JsValue, what: &str) -> Result<Vec<f32>, JsError> {
-    if let Some(a) = v.dyn_ref::<Float32Array>() {
-        return Ok(a.to_vec());
-    }
-    let listy = is_array(v)? || js_sys::ArrayBuffer::is_view(v);
-    if !listy {
+/// Refuses `v` unless it is an array or a typed array (`kind` says what
+/// is wanted) of at most [`MAX_NUMBERS`] entries. Errors name `what`.
+fn check_list(v: &JsValue, what: &str, kind: &str) -> Result<(), JsError> {
+    if !(is_array(v)? || js_sys::ArrayBuffer::is_view(v)) {
         return Err(JsError::new(&format!(
-            "{what} must be an array of numbers or a Float32Array, not {}",
+            "{what} must be {kind}, not {}",
             if v.is_undefined() {
                 "undefined".into()
             } else {
@@ -157,6 +152,17 @@ pub(crate) fn numbers(v: &JsValue, what: &str) -> Result<Vec<f32>, JsError> {
             "{what} has {n} numbers; no call takes more than {MAX_NUMBERS}"
         )));
     }
+    Ok(())
+}
+
+/// Numbers from a `Float32Array`, any other typed array, an array or an
+/// array-like, as `f32` (entries that are not numbers read as NaN, which the
+/// callers refuse). Errors name `what`.
+pub(crate) fn numbers(v: &JsValue, what: &str) -> Result<Vec<f32>, JsError> {
+    if let Some(a) = v.dyn_ref::<Float32Array>() {
+        return Ok(a.to_vec());
+    }
+    check_list(v, what, "an array of numbers or a Float32Array")?;
     // `new Float32Array(v)` in JS: it throws for BigInt arrays and detached
     // buffers, which come back here as errors.
     let ctor = Float32Array::new_with_length(0).constructor();
@@ -288,25 +294,7 @@ pub(crate) fn whole_numbers(v: &JsValue, what: &str) -> Result<Vec<u32>, JsError
     if let Some(a) = v.dyn_ref::<js_sys::Uint32Array>() {
         return Ok(a.to_vec());
     }
-    let listy = is_array(v)? || js_sys::ArrayBuffer::is_view(v);
-    if !listy {
-        return Err(JsError::new(&format!(
-            "{what} must be an array of whole numbers or a Uint32Array, not {}",
-            if v.is_undefined() {
-                "undefined".into()
-            } else {
-                type_name(v)
-            }
-        )));
-    }
-    let n = get(v, &"length".into(), &format!("{what}.length"))?
-        .as_f64()
-        .unwrap_or(0.0);
-    if n > MAX_NUMBERS {
-        return Err(JsError::new(&format!(
-            "{what} has {n} numbers; no call takes more than {MAX_NUMBERS}"
-        )));
-    }
+    check_list(v, what, "an array of whole numbers or a Uint32Array")?;
     let ctor = js_sys::Float64Array::new_with_length(0).constructor();
     let copy = Reflect::construct(&ctor, &js_sys::Array::of1(v))
         .map_err(|e| JsError::new(&format!("{what} cannot be read as numbers: {}", said(&e))))?;

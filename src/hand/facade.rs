@@ -115,19 +115,6 @@ impl Hand {
         indices: &[u32],
         side: Option<Side>,
     ) -> Result<Hand, HandError> {
-        // Checked here so that the message names the arguments, not a file.
-        if indices.len() % 3 != 0 {
-            return Err(HandError::InvalidArgument(format!(
-                "{} indices are not three a triangle",
-                indices.len()
-            )));
-        }
-        if let Some(i) = indices.iter().find(|&&i| i as usize >= positions.len()) {
-            return Err(HandError::InvalidArgument(format!(
-                "index {i} is out of range for {} vertices",
-                positions.len()
-            )));
-        }
         let mesh = Mesh {
             positions: positions.to_vec(),
             indices: indices.to_vec(),
@@ -156,13 +143,13 @@ impl Hand {
     /// [`HandError::NotAHand`] saying why.
     pub fn fit_skeleton(mut mesh: Mesh, side: Option<Side>) -> Result<Hand, HandError> {
         mesh.validate()?;
-        let k = find_skeleton::to_metres(&mesh.positions);
+        let k = find_skeleton::to_metres(&mesh);
         if k != 1.0 {
             for p in &mut mesh.positions {
                 *p *= k;
             }
         }
-        let joints = find_skeleton::find_joints(&mesh.positions, &mesh.indices)?;
+        let joints = find_skeleton::find_joints(&mesh)?;
         Hand::from_rig(mesh, joints, side)
     }
 

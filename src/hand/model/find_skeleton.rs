@@ -52,6 +52,7 @@
 use glam::Vec3;
 
 use crate::hand::error::HandError;
+use crate::hand::model::mesh::Mesh;
 use crate::hand::model::skeleton::{Digit, JointId, RestJoints, JOINT_COUNT};
 
 /// The mesh's surface as a graph of welded vertices.
@@ -67,35 +68,12 @@ struct Surface {
 }
 
 impl Surface {
-    /// Welds `positions` (within a millionth of the mesh's size) and links
-    /// the vertices of `indices`' triangles.
-    fn new(positions: &[Vec3], indices: &[u32]) -> Result<Surface, HandError> {
+    /// Welds `mesh`'s vertices (within a millionth of its size) and links
+    /// those of its triangles. `mesh` has passed [`Mesh::validate`].
+    fn new(mesh: &Mesh) -> Result<Surface, HandError> {
         use std::collections::HashMap;
-        if indices.len() < 3 || indices.len() % 3 != 0 {
-            return Err(HandError::NotAHand(format!(
-                "the mesh has no triangles ({} indices)",
-                indices.len()
-            )));
-        }
-        if let Some(i) = indices.iter().find(|&&i| i as usize >= positions.len()) {
-            return Err(HandError::InvalidArgument(format!(
-                "index {i} is out of range for {} vertices",
-                positions.len()
-            )));
-        }
-        if positions.iter().any(|p| !p.is_finite()) {
-            return Err(HandError::NotFinite(
-                "a vertex position is NaN or infinite".into(),
-            ));
-        }
-        let lo = positions
-            .iter()
-            .copied()
-            .fold(Vec3::splat(f32::INFINITY), Vec3::min);
-        let hi = positions
-            .iter()
-            .copied()
-            .fold(Vec3::splat(f32::NEG_INFINITY), Vec3::max);
+        let (positions, indices) = (&mesh.positions, &mesh.indices);
+        let (lo, hi) = mesh.bounds();
         let cell = ((hi - lo).length() * 1e-6).max(f32::MIN_POSITIVE);
         let mut ids: HashMap<(i64, i64, i64), u32> = HashMap::new();
         let mut points = Vec::new();
@@ -556,16 +534,9 @@ fn trace(s: &Surface, tip: u32, dist: Vec<f32>, reach: f32) -> DigitTrace {
 /// none of those makes hand-sized (its diagonal 0.08–0.8 m: a model
 /// normalised to unit size, say) is scaled to that diagonal.
 #[must_use]
-pub fn to_metres(positions: &[Vec3]) -> f32 {
+pub(crate) fn to_metres(mesh: &Mesh) -> f32 {
     const HAND: f32 = 0.25;
-    let lo = positions
-        .iter()
-        .copied()
-        .fold(Vec3::splat(f32::INFINITY), Vec3::min);
-    let hi = positions
-        .iter()
-        .copied()
-        .fold(Vec3::splat(f32::NEG_INFINITY), Vec3::max);
+    let (lo, hi) = mesh.bounds();
     let size = (hi - lo).length();
     if !size.is_finite() || size <= 0.0 {
         return 1.0;
@@ -587,15 +558,19 @@ pub fn to_metres(positions: &[Vec3]) -> f32 {
 }
 
 /// The standard digit, tip to base (millimetres; only the proportions
-/// count): the skin past the tip joint, then the bones from the tip joint
-/// down to the metacarpal (the WebXR generic hand's joint spacing, see the
-/// crate's anatomy notes), and how far along the proximal phalanx (from
-/// its base) the skin leaves the palm.
+/// count): the bones from the tip joint down to the metacarpal (the WebXR
+/// generic hand's joint spacing, see the crate's anatomy notes), and how
+/// far along the proximal phalanx (from its base) the skin leaves the
+/// palm.
 struct Standard {
-    pad: f32,
     bones: &'static [f32],
     web: f32,
 }
+
+/// The standard skin past a digit's tip joint, millimetres (the default
+/// hand's rig puts the joint 3 mm inside the tip, the WebXR hand's
+/// 10–12 mm).
+const PAD: f32 = 7.5;
 
 impl Standard {
     /// The bones from the tip joint to the MCP (all but the metacarpal).
@@ -605,33 +580,14 @@ impl Standard {
 }
 
 fn standard(d: Digit) -> Standard {
-    match d {
-        Digit::Thumb => Standard {
-            pad: 7.5,
-            bones: &[14.9, 33.8, 32.5],
-            web: 0.91,
-        },
-        Digit::Index => Standard {
-            pad: 7.5,
-            bones: &[11.6, 24.3, 45.3, 60.8],
-            web: 0.62,
-        },
-        Digit::Middle => Standard {
-            pad: 7.5,
-            bones: &[12.2, 27.5, 46.9, 62.7],
-            web: 0.62,
-        },
-        Digit::Ring => Standard {
-            pad: 7.5,
-            bones: &[11.9, 26.6, 42.9, 58.5],
-            web: 0.62,
-        },
-        Digit::Little => Standard {
-            pad: 7.5,
-            bones: &[11.9, 20.3, 34.6, 41.8],
-            web: 0.62,
-        },
-    }
+    let (bones, web): (&'static [f32], f32) = match d {
+        Digit::Thumb => (&[14.9, 33.8, 32.5], 0.91),
+        Digit::Index => (&[11.6, 24.3, 45.3, 60.8], 0.62),
+        Digit::Middle => (&[12.2, 27.5, 46.9, 62.7], 0.62),
+        Digit::Ring => (&[11.9, 26.6, 42.9, 58.5], 0.62),
+        Digit::Little => (&[11.9, 20.3, 34.6, 41.8], 0.62),
+    };
+    Standard { bones, web }
 }
 
 /// The standard hand's wrist to its middle MCP, and to the finger
@@ -655,11 +611,11 @@ fn along(line: &[Vec3], s: f32, beyond: Vec3) -> Vec3 {
     *line.last().unwrap() + beyond * (s - acc)
 }
 
-/// The 25 joint centres of the hand `positions` and `indices` make (any
-/// placement, metres), found from its surface alone. Fails with
+/// The 25 joint centres of the hand `mesh` is (any placement, metres; it
+/// has passed [`Mesh::validate`]), found from its surface alone. Fails with
 /// [`HandError::NotAHand`] saying why when the surface is not one hand.
-pub fn find_joints(positions: &[Vec3], indices: &[u32]) -> Result<RestJoints, HandError> {
-    let s = Surface::new(positions, indices)?;
+pub(crate) fn find_joints(mesh: &Mesh) -> Result<RestJoints, HandError> {
+    let s = Surface::new(mesh)?;
     let pieces = s.pieces();
     let piece = &pieces[0];
     if let Some(second) = pieces.get(1) {
@@ -753,7 +709,7 @@ pub fn find_joints(positions: &[Vec3], indices: &[u32]) -> Result<RestJoints, Ha
     let scale_of = |k: usize| {
         let st = standard(Digit::ALL[k]);
         let (last, rest) = st.to_mcp().split_last().expect("a digit has bones");
-        lines[order[k]].2 / (st.pad + rest.iter().sum::<f32>() + st.web * last)
+        lines[order[k]].2 / (PAD + rest.iter().sum::<f32>() + st.web * last)
     };
     let k_hand = (1..5).map(scale_of).sum::<f32>() / 4.0;
     let mut joints = [Vec3::ZERO; JOINT_COUNT];
@@ -769,7 +725,7 @@ pub fn find_joints(positions: &[Vec3], indices: &[u32]) -> Result<RestJoints, Ha
         } else {
             k_hand
         };
-        let mut at = st.pad;
+        let mut at = PAD;
         joints[js[js.len() - 1].index()] = along(line, scale * at, *dir);
         for (b, len) in bones.iter().enumerate() {
             at += len;

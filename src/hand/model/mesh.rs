@@ -111,14 +111,16 @@ impl Mesh {
         if n == 0 || self.indices.len() < 3 {
             return Err(HandError::NoMesh("the mesh has no triangles".into()));
         }
+        // A file's reader checks its own indices first; these reach a
+        // caller who passed the mesh itself.
         if self.indices.len() % 3 != 0 {
-            return Err(HandError::InvalidGlb(format!(
+            return Err(HandError::InvalidArgument(format!(
                 "index count {} is not a multiple of 3",
                 self.indices.len()
             )));
         }
         if let Some(bad) = self.indices.iter().find(|&&i| i as usize >= n) {
-            return Err(HandError::InvalidGlb(format!(
+            return Err(HandError::InvalidArgument(format!(
                 "triangle index {bad} is out of range for {n} vertices"
             )));
         }

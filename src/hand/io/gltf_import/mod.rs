@@ -55,8 +55,6 @@ mod read;
 mod rig;
 
 use glam::Vec3;
-use gltf::json::mesh::Semantic;
-use gltf::json::validation::Checked;
 
 use crate::hand::error::HandError;
 use crate::hand::model::mesh::{Material, Mesh, SkinWeights};
@@ -105,7 +103,7 @@ pub fn import_glb(bytes: &[u8]) -> Result<ImportedHand, HandError> {
     let file = read::GlbFile::new(bytes)?;
     let root = file.root();
     let tree = nodes::NodeTree::new(root)?;
-    let chosen = nodes::choose_skinned_node(root, &tree)?;
+    let chosen = nodes::choose_node(root, &tree, true)?;
     let skin = root
         .skins
         .get(chosen.skin)
@@ -115,24 +113,7 @@ pub fn import_glb(bytes: &[u8]) -> Result<ImportedHand, HandError> {
     let rig = rig::map_joints(&file, skin, &joint_nodes, &tree, chosen.node, &raw)?;
 
     // Into world space.
-    let m = rig.bind_to_world;
-    let mut positions: Vec<Vec3> = raw
-        .positions
-        .iter()
-        .map(|&p| m.transform_point3(p))
-        .collect();
-    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
-        return Err(HandError::NotFinite(format!(
-            "vertex {i} has position {} once the rig's transform is applied",
-            positions[i]
-        )));
-    }
-    let mut indices = raw.indices;
-    if m.determinant() < 0.0 {
-        for tri in indices.chunks_exact_mut(3) {
-            tri.swap(1, 2);
-        }
-    }
+    let (mut positions, indices) = to_world(&raw, rig.bind_to_world, "the rig's transform")?;
 
     let skin_weights: Option<SkinWeights> = raw
         .influences
@@ -199,56 +180,11 @@ pub fn import_glb_mesh(bytes: &[u8]) -> Result<(Mesh, Option<Material>), HandErr
     let file = read::GlbFile::new(bytes)?;
     let root = file.root();
     let tree = nodes::NodeTree::new(root)?;
-    let mut best: Option<(usize, usize, u64)> = None;
-    for (i, node) in root.nodes.iter().enumerate() {
-        let Some(m) = node.mesh.map(|m| m.value()) else {
-            continue;
-        };
-        let Some(mesh) = root.meshes.get(m) else {
-            return Err(bad(format!(
-                "node {i} uses mesh {m}, which does not exist (the file has {})",
-                root.meshes.len()
-            )));
-        };
-        let vertices = mesh
-            .primitives
-            .iter()
-            .filter(|p| mesh::is_triangles(p))
-            .filter_map(|p| p.attributes.get(&Checked::Valid(Semantic::Positions)))
-            .filter_map(|a| root.accessors.get(a.value()))
-            .fold(0u64, |acc, a| acc.saturating_add(a.count.0));
-        if best.is_none_or(|(_, _, v)| vertices > v) {
-            best = Some((i, m, vertices));
-        }
-    }
-    let Some((node, m, vertices)) = best else {
-        return Err(HandError::NoMesh(if root.meshes.is_empty() {
-            "the file has no meshes".into()
-        } else {
-            "the file has meshes but no node places one".into()
-        }));
-    };
-    crate::hand::model::mesh::check_size(&format!("mesh {m}"), vertices, 0)?;
+    let chosen = nodes::choose_node(root, &tree, false)?;
     // Influences, if any, are read (any joint number) and dropped.
-    let raw = mesh::read_mesh(&file, m, usize::MAX)?;
-    let world = tree.global(node);
-    let positions: Vec<Vec3> = raw
-        .positions
-        .iter()
-        .map(|&p| world.transform_point3(p))
-        .collect();
-    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
-        return Err(HandError::NotFinite(format!(
-            "vertex {i} has position {} once node {node}'s transform is applied",
-            positions[i]
-        )));
-    }
-    let mut indices = raw.indices;
-    if world.determinant() < 0.0 {
-        for tri in indices.chunks_exact_mut(3) {
-            tri.swap(1, 2);
-        }
-    }
+    let raw = mesh::read_mesh(&file, chosen.mesh, usize::MAX)?;
+    let what = format!("node {}'s transform", chosen.node);
+    let (positions, indices) = to_world(&raw, tree.global(chosen.node), &what)?;
     let mesh = Mesh {
         positions,
         indices,
@@ -256,5 +192,33 @@ pub fn import_glb_mesh(bytes: &[u8]) -> Result<(Mesh, Option<Material>), HandErr
         skin: None,
     };
     mesh.validate()?;
-    Ok((mesh, mesh::read_material(root, m)))
+    Ok((mesh, mesh::read_material(root, chosen.mesh)))
+}
+
+/// `raw`'s positions through `world` (`what` names it in the error for a
+/// position that is not finite there) and its triangles, turned round
+/// where `world` mirrors so that they still face out.
+fn to_world(
+    raw: &mesh::RawMesh,
+    world: glam::Mat4,
+    what: &str,
+) -> Result<(Vec<Vec3>, Vec<u32>), HandError> {
+    let positions: Vec<Vec3> = raw
+        .positions
+        .iter()
+        .map(|&p| world.transform_point3(p))
+        .collect();
+    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(HandError::NotFinite(format!(
+            "vertex {i} has position {} once {what} is applied",
+            positions[i]
+        )));
+    }
+    let mut indices = raw.indices.clone();
+    if world.determinant() < 0.0 {
+        for tri in indices.chunks_exact_mut(3) {
+            tri.swap(1, 2);
+        }
+    }
+    Ok((positions, indices))
 }

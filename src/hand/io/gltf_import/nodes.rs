@@ -171,22 +171,31 @@ pub(super) struct Chosen {
     pub(super) skin: usize,
 }
 
-/// The node with a mesh and a skin whose triangle primitives have the most
-/// vertices (the first on a tie), refused if it is over the size limits.
-pub(super) fn choose_skinned_node(root: &json::Root, tree: &NodeTree) -> Result<Chosen, HandError> {
+/// The node with a mesh (and, when `skinned`, a skin) whose triangle
+/// primitives have the most vertices (the first on a tie), refused if it
+/// is over the size limits. `chosen.skin` is 0 when not `skinned`.
+pub(super) fn choose_node(
+    root: &json::Root,
+    tree: &NodeTree,
+    skinned: bool,
+) -> Result<Chosen, HandError> {
     let mut best: Option<(Chosen, u64)> = None;
     for (i, node) in root.nodes.iter().enumerate() {
-        let (Some(m), Some(s)) = (node.mesh, node.skin) else {
+        let Some(m) = node.mesh.map(|m| m.value()) else {
             continue;
         };
-        let (m, s) = (m.value(), s.value());
+        let s = match node.skin.map(|s| s.value()) {
+            Some(s) => s,
+            None if skinned => continue,
+            None => 0,
+        };
         let mesh = root.meshes.get(m).ok_or_else(|| {
             bad(format!(
                 "node {i} uses mesh {m}, which does not exist (the file has {})",
                 root.meshes.len()
             ))
         })?;
-        if root.skins.get(s).is_none() {
+        if skinned && root.skins.get(s).is_none() {
             return Err(bad(format!(
                 "node {i} uses skin {s}, which does not exist (the file has {})",
                 root.skins.len()
