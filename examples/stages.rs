@@ -7,6 +7,8 @@
 //! + the response, + the flesh's volume (every feature), and DQS.
 //!
 //! Run: `cargo run --release --example stages [-- webxr|default] [fist …]`
+//! (`default-fit`, `webxr-fit`: the same mesh with the skeleton found from
+//! the mesh).
 //! (`PAIRS=1` also counts the pairs by the segments they join: `in1/mi1`
 //! is index P1 against middle P1, segment 0 the palm short of the MCP).
 
@@ -34,7 +36,10 @@ fn main() {
             some
         }
     };
-    let which = picked(&["default", "webxr"]);
+    let mut which = picked(&["default", "webxr", "default-fit", "webxr-fit"]);
+    if which.len() == 4 {
+        which.truncate(2);
+    }
     let mut all: Vec<&str> = Hand::preset_names()[1..].to_vec();
     all.push("grasp");
     let poses = picked(&all);

@@ -25,6 +25,9 @@
 //! the gradient of the trilinear interpolant of its cell, smoothed twice by a
 //! Laplacian step followed by re-projection (reusing that gradient), and kept
 //! within a cell of its own; each quad is split along its shorter diagonal.
+//! Where that leaves triangles crossing each other (two sheets within a
+//! cell), their vertices go back to their plain surface-nets places
+//! ([`untangle`]), so the mesh does not intersect itself.
 //! The spacing is calibrated on a quick coarse pass ([`Target`]); vertex
 //! counts land within a few percent of the request.
 
@@ -495,6 +498,7 @@ fn extract<F: Field>(grid: &mut CellGrid<F>) -> (Vec<Vec3>, Vec<u32>) {
             *p = (*p - step * grid.field(*p)).clamp(lo, hi);
         }
     };
+    let raw = positions.clone();
     project(grid, &mut positions);
     let mut next = positions.clone();
     for _ in 0..2 {
@@ -520,7 +524,52 @@ fn extract<F: Field>(grid: &mut CellGrid<F>) -> (Vec<Vec3>, Vec<u32>) {
             indices.extend_from_slice(&[q[0], q[1], q[3], q[1], q[2], q[3]]);
         }
     }
+    untangle(&mut positions, &indices, &raw);
     (positions, indices)
+}
+
+/// Rounds of [`untangle`] before it gives up.
+const UNTANGLE_ROUNDS: usize = 4;
+
+/// Where two sheets of the surface pass within a cell of each other (the
+/// narrow slot at the bottom of a web between two fingers), projecting and
+/// smoothing can pull a vertex through the other sheet. Every vertex of a
+/// triangle that meets another (sharing no vertex) goes back to its plain
+/// surface-nets position (`raw`: the mean of its cell's edge crossings,
+/// inside its own cell); while pairs remain, so do the vertices around
+/// those, a ring wider each round.
+fn untangle(positions: &mut [Vec3], indices: &[u32], raw: &[Vec3]) {
+    let ids: Vec<u32> = (0..positions.len() as u32).collect();
+    let mut back = vec![false; positions.len()];
+    for round in 0..UNTANGLE_ROUNDS {
+        let pairs = crate::geom::intersect::intersecting_pairs(positions, indices, &ids);
+        if pairs.is_empty() {
+            return;
+        }
+        for &(a, b) in &pairs {
+            for t in [a, b] {
+                for k in 0..3 {
+                    back[indices[3 * t as usize + k] as usize] = true;
+                }
+            }
+        }
+        for _ in 0..round {
+            let mut grow = back.clone();
+            for t in indices.chunks_exact(3) {
+                if t.iter().any(|&v| back[v as usize]) {
+                    for &v in t {
+                        grow[v as usize] = true;
+                    }
+                }
+            }
+            back = grow;
+        }
+        for (i, p) in positions.iter_mut().enumerate() {
+            if back[i] {
+                *p = raw[i];
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -18,12 +18,20 @@ pub fn webxr() -> Hand {
     Hand::from_glb(&bytes).expect("the WebXR hand loads")
 }
 
-/// `"webxr"` or (anything else) the default right hand at 7,500 vertices.
+/// `"webxr"` or (anything else) the default right hand at 7,500 vertices;
+/// with `-fit` after the name, the same mesh with the skeleton found from
+/// the mesh alone ([`Hand::fit_skeleton`]) instead of its own.
 pub fn load(which: &str) -> Hand {
-    if which == "webxr" {
+    let own = if which.starts_with("webxr") {
         webxr()
     } else {
         Hand::default_hand(Side::Right, 7500).expect("the default hand")
+    };
+    if which.ends_with("-fit") {
+        let mesh = own.rest_mesh();
+        Hand::from_mesh(&mesh.positions, &mesh.indices, None).expect("the fitted hand")
+    } else {
+        own
     }
 }
 

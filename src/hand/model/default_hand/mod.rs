@@ -99,6 +99,14 @@ mod tests {
             2,
             "Euler characteristic"
         );
+        let ids: Vec<u32> = (0..m.vertex_count() as u32).collect();
+        let pairs = crate::geom::intersect::intersecting_pairs(&m.positions, &m.indices, &ids);
+        assert!(
+            pairs.is_empty(),
+            "{} pairs of triangles intersect, the first {:?}",
+            pairs.len(),
+            pairs.first()
+        );
     }
 
     fn stats(m: &Mesh) -> (f32, f32, f32) {
@@ -189,6 +197,7 @@ mod tests {
     #[test]
     fn coarse_and_fine_meshes_are_closed_manifolds() {
         check_hand(2000);
+        check_hand(3000);
         check_hand(30_000);
     }
 
