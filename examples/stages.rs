@@ -36,8 +36,9 @@ fn main() {
             some
         }
     };
-    let mut which = picked(&["default", "webxr", "default-fit", "webxr-fit"]);
-    if which.len() == 4 {
+    let hands_named = ["default", "webxr", "default-fit", "webxr-fit"];
+    let mut which = picked(&hands_named);
+    if !args.iter().any(|a| hands_named.contains(&a.as_str())) {
         which.truncate(2);
     }
     let mut all: Vec<&str> = Hand::preset_names()[1..].to_vec();
