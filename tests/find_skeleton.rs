@@ -117,7 +117,7 @@ fn check(which: &str, hand: &Hand) -> (f32, JointId, &'static str) {
 #[test]
 fn the_webxr_hands_skeleton_is_found_from_its_mesh() {
     let (e, j, p) = check("webxr", &hands::webxr());
-    println!("webxr worst {:.1} mm at {} ({p})", e * 1e3, j.webxr_name());
+    println!("webxr worst {:.2} mm at {} ({p})", e * 1e3, j.webxr_name());
 }
 
 #[test]
@@ -125,7 +125,7 @@ fn the_default_hands_skeleton_is_found_from_its_mesh() {
     let h = Hand::default_hand(Side::Right, 7500).unwrap();
     let (e, j, p) = check("default", &h);
     println!(
-        "default worst {:.1} mm at {} ({p})",
+        "default worst {:.2} mm at {} ({p})",
         e * 1e3,
         j.webxr_name()
     );

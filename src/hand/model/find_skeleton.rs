@@ -38,13 +38,15 @@
 //! centre of the hand's cross-section a standard metacarpal's length short
 //! of the middle MCP (or short of the mesh's end); the finger metacarpals'
 //! bases lie a standard distance up the hand from it, spread out toward
-//! their MCPs; the thumb's lies a metacarpal's length from its MCP toward
-//! the wrist.
+//! their MCPs; the thumb's lies a metacarpal's length from its MCP on along
+//! its proximal phalanx (the MCP straight at rest, as in a flat hand: a
+//! thumb whose MCP is bent at rest would keep that bend through every
+//! pose).
 //!
 //! **Accuracy.** On the WebXR generic hand and the default hand (stripped of
 //! their rigs; also mirrored, turned, moved, in millimetres and
 //! centimetres) every MCP, PIP, DIP, IP and tip joint is within 4.6 mm of
-//! the rig's, the wrist and metacarpal bases within 8.5 mm
+//! the rig's, the wrist and metacarpal bases within 10 mm
 //! (`tests/find_skeleton.rs`). Most of what is left is where a rig puts its
 //! tip joint: the default hand 3 mm inside the fingertip, the WebXR hand
 //! 10–12 mm; the standard digit puts it between.
@@ -756,10 +758,16 @@ pub(crate) fn find_joints(mesh: &Mesh) -> Result<RestJoints, HandError> {
         joints[d.joints()[0].index()] =
             wrist + y * (k_hand * WRIST_TO_CMC) + (q - axial) * CMC_SPREAD;
     }
+    // The thumb's metacarpal goes on from its proximal phalanx (the MCP
+    // straight at rest, as in a flat hand), toward the wrist if that
+    // direction is unknown.
     let st = standard(Digit::Thumb);
-    joints[JointId::ThumbCmc.index()] = thumb_mcp
-        + (wrist - thumb_mcp).normalize_or_zero()
-            * (mcp_to_tip[0] / (st.bones[0] + st.bones[1]) * st.bones[2]);
+    let thumb_dir = match lines[order[0]].1 {
+        Vec3::ZERO => (wrist - thumb_mcp).normalize_or_zero(),
+        dir => dir,
+    };
+    joints[JointId::ThumbCmc.index()] =
+        thumb_mcp + thumb_dir * (mcp_to_tip[0] / (st.bones[0] + st.bones[1]) * st.bones[2]);
     Ok(RestJoints { positions: joints })
 }
 
