@@ -27,7 +27,8 @@
 //! within a cell of its own; each quad is split along its shorter diagonal.
 //! Where that leaves triangles crossing each other (two sheets within a
 //! cell), their vertices go back to their plain surface-nets places
-//! ([`untangle`]), so the mesh does not intersect itself.
+//! (`untangle`; a few rounds, then it gives up), so the mesh does not
+//! intersect itself.
 //! The spacing is calibrated on a quick coarse pass ([`Target`]); vertex
 //! counts land within a few percent of the request.
 

@@ -10,7 +10,7 @@
 //!
 //! [`generate`] meshes the field's zero set with
 //! [`isosurface::polygonize`] (surface nets, repaired to be a closed
-//! 2-manifold) at the requested vertex count.
+//! 2-manifold that does not cross itself) at the requested vertex count.
 //!
 //! # Coordinates
 //!
@@ -53,7 +53,8 @@ const COARSE_FALLOFF: f32 = 34.0;
 /// [`MIN_RESOLUTION`]`..=`[`MAX_RESOLUTION`]), and its joint centres.
 ///
 /// The mesh is a closed, outward-oriented 2-manifold of genus 0 with about
-/// twice as many triangles as vertices; it has no texture coordinates and
+/// twice as many triangles as vertices, and no two of its triangles cross
+/// (checked at 1,000–30,000 vertices); it has no texture coordinates and
 /// no skin weights. The output is deterministic.
 #[must_use]
 pub fn generate(resolution: u32) -> (Mesh, RestJoints) {
