@@ -7,6 +7,7 @@ import { join } from 'node:path';
 import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
+import { loadPackage } from './setup.mjs';
 
 const CLI = fileURLToPath(new URL('../../pkg/cli.js', import.meta.url));
 const WEBXR = fileURLToPath(new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url));
@@ -14,9 +15,7 @@ let dir;
 let Hand;
 before(async () => {
   dir = mkdtempSync(join(tmpdir(), 'sweephand-cli-'));
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
 after(() => rmSync(dir, { recursive: true, force: true }));
 

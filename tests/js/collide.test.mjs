@@ -3,15 +3,13 @@
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { before, test } from 'node:test';
+import { loadPackage, WEBXR } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
 
-const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 const STRIDE = 9;
 
 /** The contacts as objects, with part names. */

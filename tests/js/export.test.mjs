@@ -6,15 +6,12 @@ import { before, test } from 'node:test';
 import validator from 'gltf-validator';
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { loadPackage, WEBXR } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
-
-const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 
 function hands() {
   return [

@@ -5,15 +5,12 @@
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { before, test } from 'node:test';
+import { loadPackage, WEBXR } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
-
-const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 
 /** The WebXR hand at rest: its positions, triangles, rig joints and names. */
 function webxr() {

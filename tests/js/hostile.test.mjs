@@ -6,18 +6,14 @@
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { before, test } from 'node:test';
+import { loadPackage, WEBXR } from './setup.mjs';
 
 let Hand;
 let Viewer;
 let wasm;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  wasm = await mod.default();
-  Hand = mod.Hand;
-  Viewer = mod.Viewer;
+  ({ Hand, Viewer, wasm } = await loadPackage());
 });
-
-const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 
 /** What a refused call must not change, and proof the hand still works. */
 function snapshot(h) {

@@ -3,15 +3,12 @@
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { before, test } from 'node:test';
+import { loadPackage, WEBXR } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
-
-const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 
 test('a non-string name is an Error naming the argument, and the hand still works', () => {
   const h = Hand.default({ resolution: 1000 });

@@ -1,12 +1,11 @@
 // The palm-control surface and palm lines through the built package.
 import assert from 'node:assert/strict';
 import { before, test } from 'node:test';
+import { loadPackage } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
 
 const maxDiff = (a, b) => a.reduce((m, x, i) => Math.max(m, Math.abs(x - b[i])), 0);

@@ -2,15 +2,13 @@
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { before, test } from 'node:test';
+import { loadPackage, WEBXR } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
 
-const WEBXR = new URL('../fixtures/webxr-generic-hand-right.glb', import.meta.url);
 const STEP = (Math.PI / 180) * 0.06; // the coarsest DOF's quantisation step is 0.049°
 
 test('every preset round-trips between hands, in at most 100 URL-safe characters', () => {

@@ -2,12 +2,11 @@
 // joints computed from a known pose are fitted back.
 import assert from 'node:assert/strict';
 import { before, test } from 'node:test';
+import { loadPackage } from './setup.mjs';
 
 let Hand;
 before(async () => {
-  const mod = await import(new URL('../../pkg/node.js', import.meta.url));
-  await mod.default();
-  Hand = mod.Hand;
+  ({ Hand } = await loadPackage());
 });
 
 // Joint order of jointPositions() is WebXR's; MediaPipe's 21 pick from it.
