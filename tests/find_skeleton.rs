@@ -300,5 +300,10 @@ fn the_fit_follows_the_mesh_when_it_is_moved_or_mirrored() {
                 worst = worst.max(e);
             }
         }
+        println!(
+            "{} vertices: the fit follows the mesh within {:.2} mm",
+            m.positions.len(),
+            worst * 1e3
+        );
     }
 }

@@ -335,3 +335,21 @@ pub(crate) fn side_field(o: &JsValue, call: &str) -> Result<Option<crate::hand::
         ))
     })
 }
+
+/// The boolean option `key` of `o` (an options object or nothing): false
+/// when absent. Errors name `call`'s option.
+pub(crate) fn flag(o: &JsValue, key: &str, call: &str) -> Result<bool, JsError> {
+    if !o.is_object() {
+        return Ok(false);
+    }
+    let v = get(o, &key.into(), &format!("{call}'s option {key}"))?;
+    if v.is_undefined() {
+        return Ok(false);
+    }
+    v.as_bool().ok_or_else(|| {
+        JsError::new(&format!(
+            "{key} must be true or false, not {}",
+            type_name(&v)
+        ))
+    })
+}

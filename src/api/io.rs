@@ -3,7 +3,7 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::args::{self, check_options, get, string_arg};
+use super::args::{self, check_options, string_arg};
 use super::{js_err, JsHand};
 use crate::hand::Hand;
 
@@ -92,21 +92,7 @@ impl JsHand {
     ) -> Result<JsHand, JsError> {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         check_options(&o, "fromGlb", &["fitSkeleton"], "{ fitSkeleton: true }")?;
-        let fit = if o.is_object() {
-            let v = get(&o, &"fitSkeleton".into(), "fromGlb's option fitSkeleton")?;
-            if v.is_undefined() {
-                false
-            } else {
-                v.as_bool().ok_or_else(|| {
-                    JsError::new(&format!(
-                        "fitSkeleton must be true or false, not {}",
-                        args::type_name(&v)
-                    ))
-                })?
-            }
-        } else {
-            false
-        };
+        let fit = args::flag(&o, "fitSkeleton", "fromGlb")?;
         let data = file_bytes(&bytes, "fromGlb")?;
         Hand::from_glb_with(&data, fit)
             .map(JsHand::new)
@@ -185,17 +171,7 @@ impl JsHand {
     pub fn to_glb(&self, options: Option<GlbOptions>) -> Result<Vec<u8>, JsError> {
         let o: JsValue = options.map_or(JsValue::UNDEFINED, Into::into);
         check_options(&o, "toGlb", &["skinned"], "{ skinned: true }")?;
-        let skinned = if o.is_object() {
-            let v = get(&o, &"skinned".into(), "toGlb's option skinned")?;
-            if v.is_undefined() {
-                false
-            } else {
-                v.as_bool()
-                    .ok_or_else(|| JsError::new("skinned must be a boolean"))?
-            }
-        } else {
-            false
-        };
+        let skinned = args::flag(&o, "skinned", "toGlb")?;
         Ok(self.hand().to_glb(skinned))
     }
 

@@ -99,7 +99,7 @@ test('a skinned export reads back into sweephand, and keeps the input UVs', asyn
   let mesh;
   gltf.scene.traverse((o) => { if (o.isMesh) mesh = o; });
   assert.ok(mesh.geometry.getAttribute('uv'), 'UVs were dropped');
-  assert.throws(() => hand.toGlb({ skinned: 'yes' }), /skinned must be a boolean/);
+  assert.throws(() => hand.toGlb({ skinned: 'yes' }), /skinned must be true or false/);
   hand.free();
   again.free();
 });

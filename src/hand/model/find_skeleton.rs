@@ -53,6 +53,7 @@
 
 use glam::Vec3;
 
+use crate::geom::weld::boundary_loops;
 use crate::hand::error::HandError;
 use crate::hand::model::mesh::Mesh;
 use crate::hand::model::skeleton::{Digit, JointId, RestJoints, JOINT_COUNT};
@@ -112,39 +113,12 @@ impl Surface {
                 "every triangle of the mesh is degenerate".into(),
             ));
         }
-        edges.sort_unstable();
-        // An edge one triangle uses is on the border of a hole (an open
-        // wrist, a gap in a scan): each hole is capped, for distances, by a
-        // vertex at its centre joined to its border, so that going round
-        // the hole is no longer than going across it.
-        let border: Vec<(u32, u32)> = edges
-            .chunk_by(|a, b| a == b)
-            .filter(|run| run.len() == 1)
-            .map(|run| run[0])
-            .collect();
-        edges.dedup();
-        let mut group: Vec<u32> = (0..points.len() as u32).collect();
-        fn root(group: &mut [u32], mut v: u32) -> u32 {
-            while group[v as usize] != v {
-                group[v as usize] = group[group[v as usize] as usize];
-                v = group[v as usize];
-            }
-            v
-        }
-        for &(a, b) in &border {
-            let (ra, rb) = (root(&mut group, a), root(&mut group, b));
-            group[ra.max(rb) as usize] = ra.min(rb);
-        }
-        let mut holes: HashMap<u32, Vec<u32>> = HashMap::new();
-        for &(a, b) in &border {
-            for v in [a, b] {
-                let r = root(&mut group, v);
-                holes.entry(r).or_default().push(v);
-            }
-        }
-        let mut holes: Vec<Vec<u32>> = holes.into_values().collect();
-        holes.sort();
-        for mut rim in holes {
+        // Each hole in the skin (an open wrist, a gap in a scan) is capped,
+        // for distances, by a vertex at its centre joined to its border, so
+        // that going round the hole is no longer than going across it.
+        let same: Vec<u32> = (0..points.len() as u32).collect();
+        for rim in boundary_loops(&triangles, &same) {
+            let mut rim: Vec<u32> = rim.into_iter().map(|(a, _)| a).collect();
             rim.sort_unstable();
             rim.dedup();
             if rim.len() < 3 {
@@ -158,6 +132,7 @@ impl Surface {
             }
         }
         edges.sort_unstable();
+        edges.dedup();
         let n = points.len();
         let mut start = vec![0u32; n + 1];
         for &(a, _) in &edges {
@@ -185,19 +160,10 @@ impl Surface {
         let (mut sum, mut total) = (Vec3::ZERO, 0.0f32);
         for t in &self.triangles {
             let p = t.map(|v| self.points[v as usize]);
-            let h = p.map(|q| (q - at).dot(normal));
-            let mut pts = [Vec3::ZERO; 2];
-            let mut m = 0;
-            for (a, b) in [(0, 1), (1, 2), (2, 0)] {
-                if (h[a] < 0.0) != (h[b] < 0.0) && m < 2 {
-                    pts[m] = p[a] + (p[b] - p[a]) * (h[a] / (h[a] - h[b]));
-                    m += 1;
-                }
-            }
-            if m == 2 {
-                let mid = (pts[0] + pts[1]) * 0.5;
+            if let Some([a, b]) = crossing(p, p.map(|q| (q - at).dot(normal))) {
+                let mid = (a + b) * 0.5;
                 if (mid - at).length() <= radius {
-                    let len = (pts[1] - pts[0]).length();
+                    let len = (b - a).length();
                     sum += mid * len;
                     total += len;
                 }
@@ -275,7 +241,6 @@ impl Surface {
     /// and total length. A level no triangle crosses has length 0.
     fn rings(&self, dist: &[f32], levels: (f32, f32, usize)) -> Vec<Ring> {
         let (l0, step, count) = levels;
-        let mut acc = vec![(Vec3::ZERO, 0.0f32); count];
         let mut segs: Vec<Vec<(Vec3, f32)>> = vec![Vec::new(); count];
         for t in &self.triangles {
             let d = t.map(|v| dist[v as usize]);
@@ -285,34 +250,20 @@ impl Surface {
             let (lo, hi) = (d[0].min(d[1]).min(d[2]), d[0].max(d[1]).max(d[2]));
             let k0 = ((lo - l0) / step).ceil().max(0.0) as usize;
             let k1 = (((hi - l0) / step).floor() + 1.0).max(0.0) as usize;
-            for k in k0..k1.min(count) {
+            let p = t.map(|v| self.points[v as usize]);
+            for (k, seg) in segs.iter_mut().enumerate().take(k1).skip(k0) {
                 let l = l0 + step * k as f32;
-                let mut pts = [Vec3::ZERO; 2];
-                let mut m = 0;
-                for (a, b) in [(0, 1), (1, 2), (2, 0)] {
-                    let (da, db) = (d[a], d[b]);
-                    if (da < l) != (db < l) && m < 2 {
-                        let f = (l - da) / (db - da);
-                        let (pa, pb) = (self.points[t[a] as usize], self.points[t[b] as usize]);
-                        pts[m] = pa + (pb - pa) * f;
-                        m += 1;
-                    }
-                }
-                if m == 2 {
-                    let len = (pts[1] - pts[0]).length();
-                    let mid = (pts[0] + pts[1]) * 0.5;
-                    acc[k].0 += mid * len;
-                    acc[k].1 += len;
-                    segs[k].push((mid, len));
+                if let Some([a, b]) = crossing(p, d.map(|x| x - l)) {
+                    seg.push(((a + b) * 0.5, (b - a).length()));
                 }
             }
         }
-        acc.iter()
-            .zip(&segs)
+        segs.iter()
             .enumerate()
-            .map(|(k, ((sum, len), seg))| {
+            .map(|(k, seg)| {
                 let level = l0 + step * k as f32;
-                if *len <= 0.0 {
+                let len: f32 = seg.iter().map(|(_, w)| w).sum();
+                if len <= 0.0 {
                     return Ring {
                         level,
                         centre: Vec3::ZERO,
@@ -320,7 +271,8 @@ impl Surface {
                         length: 0.0,
                     };
                 }
-                let centre = circle_centre(seg, *sum / *len);
+                let centroid = seg.iter().map(|(p, w)| *p * *w).sum::<Vec3>() / len;
+                let centre = circle_centre(seg, centroid);
                 let radius = seg
                     .iter()
                     .map(|(p, w)| (*p - centre).length() * w)
@@ -330,11 +282,25 @@ impl Surface {
                     level,
                     centre,
                     radius,
-                    length: *len,
+                    length: len,
                 }
             })
             .collect()
     }
+}
+
+/// Where the zero set of a function linear over the triangle `p` (`h`: its
+/// values at the corners) crosses it: the segment's ends, or `None`.
+fn crossing(p: [Vec3; 3], h: [f32; 3]) -> Option<[Vec3; 2]> {
+    let mut ends = [Vec3::ZERO; 2];
+    let mut m = 0;
+    for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+        if (h[a] < 0.0) != (h[b] < 0.0) && m < 2 {
+            ends[m] = p[a] + (p[b] - p[a]) * (h[a] / (h[a] - h[b]));
+            m += 1;
+        }
+    }
+    (m == 2).then_some(ends)
 }
 
 /// The centre of the circle that best fits a curve (its pieces' midpoints
@@ -364,23 +330,12 @@ fn circle_centre(seg: &[(Vec3, f32)], centroid: Vec3) -> Vec3 {
             r[i] += w * row[i] * rhs;
         }
     }
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(&m);
-    if d.abs() < 1e-30 {
+    let m = glam::DMat3::from_cols_array_2d(&m);
+    if m.determinant().abs() < 1e-30 {
         return centroid;
     }
-    let solve = |c: usize| {
-        let mut mc = m;
-        for i in 0..3 {
-            mc[i][c] = r[i];
-        }
-        det(&mc) / d
-    };
-    let (dx, ey) = (solve(0), solve(1));
+    let sol = m.inverse() * glam::DVec3::from_array(r);
+    let (dx, ey) = (sol.x, sol.y);
     let centre = centroid + e1 * (-0.5 * dx) as f32 + e2 * (-0.5 * ey) as f32;
     if centre.is_finite() {
         centre
