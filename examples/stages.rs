@@ -38,7 +38,19 @@ fn main() {
     };
     let hands_named = ["default", "webxr", "default-fit", "webxr-fit"];
     let mut which = picked(&hands_named);
-    if !args.iter().any(|a| hands_named.contains(&a.as_str())) {
+    // Mesh files (.obj, .stl) named on the command line, with a fitted
+    // skeleton.
+    let files: Vec<String> = args
+        .iter()
+        .filter(|a| {
+            let l = a.to_ascii_lowercase();
+            l.ends_with(".obj") || l.ends_with(".stl")
+        })
+        .cloned()
+        .collect();
+    if !files.is_empty() {
+        which = files;
+    } else if !args.iter().any(|a| hands_named.contains(&a.as_str())) {
         which.truncate(2);
     }
     let mut all: Vec<&str> = Hand::preset_names()[1..].to_vec();

@@ -20,8 +20,19 @@ pub fn webxr() -> Hand {
 
 /// `"webxr"` or (anything else) the default right hand at 7,500 vertices;
 /// with `-fit` after the name, the same mesh with the skeleton found from
-/// the mesh alone ([`Hand::fit_skeleton`]) instead of its own.
+/// the mesh alone ([`Hand::fit_skeleton`]) instead of its own. A path
+/// ending in `.obj` or `.stl` loads that mesh with a fitted skeleton.
 pub fn load(which: &str) -> Hand {
+    let lower = which.to_ascii_lowercase();
+    if lower.ends_with(".obj") || lower.ends_with(".stl") {
+        let bytes = std::fs::read(which).unwrap_or_else(|e| panic!("{which}: {e}"));
+        let hand = if lower.ends_with(".obj") {
+            Hand::from_obj(&String::from_utf8_lossy(&bytes), None)
+        } else {
+            Hand::from_stl(&bytes, None)
+        };
+        return hand.unwrap_or_else(|e| panic!("{which}: {e}"));
+    }
     let own = if which.starts_with("webxr") {
         webxr()
     } else {
