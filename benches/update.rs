@@ -85,6 +85,7 @@ fn whole(c: &mut Criterion) {
             fold_at_joints: false,
             resolve_collisions: false,
             keep_volume: false,
+            relax_crumples: false,
         });
         g.bench_function(format!("sweeps only, {n} vertices"), |b| {
             b.iter(|| h.update())

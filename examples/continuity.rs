@@ -42,6 +42,7 @@ fn main() {
                         fold_at_joints: false,
                         resolve_collisions: false,
                         keep_volume: false,
+                        relax_crumples: false,
                         ..Options::default()
                     },
                 ),

@@ -41,9 +41,12 @@ fn main() {
         }
         let mut line = Vec::new();
         for (fold, resolve) in [(false, false), (true, false), (true, true)] {
+            // The flesh and the crumples' smoothing with the response.
             h.set_options(Options {
                 fold_at_joints: fold,
                 resolve_collisions: resolve,
+                keep_volume: resolve,
+                relax_crumples: resolve,
                 ..h.options()
             });
             h.update();

@@ -126,10 +126,13 @@ fn moving_one_finger_moves_no_vertex_of_another() {
         let owner = finger_vertices(&h);
         // The sweeps' independence: a finger that touches another pushes it
         // (tests/collide.rs), and the palm's volume, given back, is shared
-        // by the fingers' bases (tests/flesh.rs), so both are off here.
+        // by the fingers' bases (tests/flesh.rs), and a crumple's smoothing
+        // reaches across a web (src/hand/stages/relax.rs), so all three are
+        // off here.
         h.set_options(Options {
             resolve_collisions: false,
             keep_volume: false,
+            relax_crumples: false,
             ..h.options()
         });
         for moved in Digit::ALL {

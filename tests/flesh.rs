@@ -114,6 +114,7 @@ fn animations_do_not_pop() {
         fold_at_joints: false,
         resolve_collisions: false,
         keep_volume: false,
+        relax_crumples: false,
         ..Options::default()
     };
     for (name, mut h) in both().into_iter().take(2) {

@@ -196,12 +196,14 @@ fn a_palm_line_is_dormant_flat_and_follows_palm_line_depth() {
                     h.palm().joint_activation(&h.posed().bends),
                 )
             };
-        // The palm stage alone: folding, the collision response and the
-        // flesh's volume come after it and would move this vertex too.
+        // The palm stage alone: folding, the collision response, the
+        // flesh's volume and the crumples' smoothing come after it and
+        // would move this vertex too.
         h.set_options(Options {
             fold_at_joints: false,
             resolve_collisions: false,
             keep_volume: false,
+            relax_crumples: false,
             ..h.options()
         });
         let (flat, _) = offset(&mut h, Some("flat"), None);

@@ -267,7 +267,7 @@ function onHandChanged() {
 
 // ---- the hand ---------------------------------------------------------------
 
-const OPTIONS = ['foldAtJoints', 'resolveCollisions', 'keepVolume'];
+const OPTIONS = ['foldAtJoints', 'resolveCollisions', 'keepVolume', 'relaxCrumples'];
 
 function setOption(name, on) {
   if (!OPTIONS.includes(name)) throw new Error(`unknown option ${JSON.stringify(name)}`);

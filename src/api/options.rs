@@ -14,11 +14,12 @@ use super::{js_err, JsHand};
 use crate::hand::{Hand, HandError};
 
 /// The options' names, as `setOption` and `getOption` take them.
-pub(crate) const NAMES: [&str; 6] = [
+pub(crate) const NAMES: [&str; 7] = [
     "palmSurface",
     "foldAtJoints",
     "resolveCollisions",
     "keepVolume",
+    "relaxCrumples",
     "sphereSpacing",
     "planeStep",
 ];
@@ -30,16 +31,18 @@ enum OptionName {
     FoldAtJoints,
     ResolveCollisions,
     KeepVolume,
+    RelaxCrumples,
     SphereSpacing,
     PlaneStep,
 }
 
 impl OptionName {
-    const ALL: [OptionName; 6] = [
+    const ALL: [OptionName; 7] = [
         OptionName::PalmSurface,
         OptionName::FoldAtJoints,
         OptionName::ResolveCollisions,
         OptionName::KeepVolume,
+        OptionName::RelaxCrumples,
         OptionName::SphereSpacing,
         OptionName::PlaneStep,
     ];
@@ -68,6 +71,7 @@ pub(crate) fn get(hand: &Hand, name: &str) -> Result<f32, HandError> {
         OptionName::FoldAtJoints => flag(switches.fold_at_joints),
         OptionName::ResolveCollisions => flag(switches.resolve_collisions),
         OptionName::KeepVolume => flag(switches.keep_volume),
+        OptionName::RelaxCrumples => flag(switches.relax_crumples),
         OptionName::SphereSpacing => settings.sphere_spacing,
         OptionName::PlaneStep => settings.plane_step,
     })
@@ -89,6 +93,7 @@ pub(crate) fn set(hand: &mut Hand, name: &str, value: f32) -> Result<(), HandErr
         OptionName::FoldAtJoints => switches.fold_at_joints = on,
         OptionName::ResolveCollisions => switches.resolve_collisions = on,
         OptionName::KeepVolume => switches.keep_volume = on,
+        OptionName::RelaxCrumples => switches.relax_crumples = on,
         OptionName::SphereSpacing => settings.sphere_spacing = value,
         OptionName::PlaneStep => settings.plane_step = value,
     }
@@ -123,6 +128,9 @@ impl JsHand {
     /// - `keepVolume` (boolean, default true): every phalanx and the palm
     ///   get their rest volume back after folding and the response, as a
     ///   bulge beside creases and contacts.
+    /// - `relaxCrumples` (boolean, default true): skin the other stages
+    ///   leave crumpled (folded sharply back on itself, so that its
+    ///   triangles cross) is smoothed out, its rest detail kept.
     /// - `sphereSpacing` (metres, default 0.004, 0.0005 to 0.05): distance
     ///   between collision spheres along a digit.
     /// - `planeStep` (default 0.1, 0.02 to 0.5): step of the palm's tangent

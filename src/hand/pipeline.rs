@@ -4,7 +4,8 @@
 //! Eq. (1) and blending → the palm-control surface and Eq. (2) → folding →
 //! collision detection and response (the thumb on the fingers resolved on
 //! the skin) → the flesh's volume given back (then folding and the response
-//! once more, and a last volume step) → normals. Everything that does not
+//! once more, and a last volume step) → crumpled skin smoothed out (and one
+//! more volume step) → normals. Everything that does not
 //! depend on the pose (bindings, weights, primitives, welding) is built once
 //! with the pipeline, and every buffer an update writes is allocated then.
 
@@ -21,6 +22,7 @@ use crate::hand::stages::collide::{Collisions, Response, Settings, SkinContact};
 use crate::hand::stages::flesh::{Flesh, BULGE_SOFT};
 use crate::hand::stages::fold::Folding;
 use crate::hand::stages::palm::Palm;
+use crate::hand::stages::relax::Relax;
 use crate::hand::stages::sweep::Sweep;
 
 /// The posed skeleton: the joint angles, the bone frames and joint centres
@@ -117,6 +119,9 @@ pub struct Options {
     /// and the response, as a bulge beside creases and contacts (default on;
     /// [`crate::hand::stages::flesh`]).
     pub keep_volume: bool,
+    /// Smooth out skin the other stages leave crumpled, whose triangles
+    /// cross (default on; [`crate::hand::stages::relax`]).
+    pub relax_crumples: bool,
 }
 
 impl Default for Options {
@@ -126,6 +131,7 @@ impl Default for Options {
             fold_at_joints: true,
             resolve_collisions: true,
             keep_volume: true,
+            relax_crumples: true,
         }
     }
 }
@@ -141,6 +147,7 @@ pub struct Pipeline {
     response: Response,
     pub(crate) skin: SkinContact,
     flesh: Flesh,
+    relax: Relax,
     pub(crate) skinning: Skinning,
     weld: WeldMap,
     pub(crate) options: Options,
@@ -188,6 +195,8 @@ impl Pipeline {
             palm.vertex_indices(),
         );
         let flesh = Flesh::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
+        let mut relax = Relax::new(&mesh.positions, &mesh.indices, &weld.canonical, &bindings);
+        relax.bind(rest);
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &rest.sweeps, rig, n);
         Ok(Pipeline {
             bindings,
@@ -197,6 +206,7 @@ impl Pipeline {
             response,
             skin,
             flesh,
+            relax,
             skinning,
             weld,
             options: Options::default(),
@@ -233,7 +243,8 @@ impl Pipeline {
     /// Deforms the skin to `posed`: Eq. (1) and blending → palm surface and
     /// Eq. (2) → folding → collisions → the flesh's volume (then folding and
     /// the response once more, so the bulges stay clear, and a last volume
-    /// step) → normals, or a skinning baseline.
+    /// step) → crumples smoothed (and a volume step) → normals, or a
+    /// skinning baseline.
     /// Allocates nothing.
     pub fn run(&mut self, rest_mesh: &Mesh, posed: &Posed) {
         if self.method == Method::Sweep {
@@ -284,6 +295,15 @@ impl Pipeline {
             // Those passes take back some of the flesh given (a bulge beside a
             // crease crosses its plane again): one more step gives it back.
             if self.options.fold_at_joints || self.options.resolve_collisions {
+                self.flesh.settle(&mut self.deformed);
+            }
+        }
+        if self.options.relax_crumples {
+            self.relax.apply(posed, &mut self.deformed);
+            // Smoothed, a pleat's skin stands out again: one more volume
+            // step (every update, so that it does not switch on with the
+            // first crumple).
+            if self.options.keep_volume {
                 self.flesh.settle(&mut self.deformed);
             }
         }

@@ -114,13 +114,15 @@ pub fn largest_step(h: &mut Hand, from: &Pose, to: &Pose, frames: usize) -> f32 
 }
 
 /// The pipeline's stages added one at a time: sweeps only, + palm
-/// surface, + folding, + response, + the flesh (every feature).
-pub fn pipeline_stages() -> [(&'static str, Options); 5] {
+/// surface, + folding, + response, + the flesh, + the crumples smoothed
+/// (every feature).
+pub fn pipeline_stages() -> [(&'static str, Options); 6] {
     let none = Options {
         palm_surface: false,
         fold_at_joints: false,
         resolve_collisions: false,
         keep_volume: false,
+        relax_crumples: false,
     };
     [
         ("sweeps only", none),
@@ -143,9 +145,17 @@ pub fn pipeline_stages() -> [(&'static str, Options); 5] {
             "+ response",
             Options {
                 keep_volume: false,
+                relax_crumples: false,
                 ..Options::default()
             },
         ),
-        ("+ flesh (every feature)", Options::default()),
+        (
+            "+ flesh",
+            Options {
+                relax_crumples: false,
+                ..Options::default()
+            },
+        ),
+        ("+ relax (every feature)", Options::default()),
     ]
 }

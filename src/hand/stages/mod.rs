@@ -13,12 +13,14 @@
 //!   (§Collision among Fingers, Thumb and Palm).
 //! - [`flesh`]: every phalanx and the palm keep their rest volume (not in the
 //!   paper).
+//! - [`relax`]: crumpled skin smoothed out (not in the paper).
 
 pub mod binding;
 pub mod collide;
 pub mod flesh;
 pub mod fold;
 pub mod palm;
+pub mod relax;
 pub mod sweep;
 
 /// `3x² − 2x³` of `x` clamped to `[0, 1]`: a C¹ ease from 0 to 1.

@@ -1,0 +1,423 @@
+//! Smoothing out crumpled skin (not in the paper).
+//!
+//! Where the stages before this one leave the skin crumpled, its triangles
+//! cross each other: blended skin between two sweeps that turn apart (the
+//! thumb's web as the thumb opposes: skin bound to the thumb slides over
+//! the web's), rows of a crease piled up on a fold plane, a bulge pushed
+//! against the next piece. A crumple shows as a sharp fold between two
+//! triangles that were nearly flat at rest: skin bends smoothly, a pleat
+//! folds back on itself.
+//!
+//! **Crumple.** An edge whose two triangles' normals turn apart so that
+//! their dot product falls below [`TURN_FROM`] (or below its rest value,
+//! where that is lower: a sharp edge of the model) is crumpled, smoothly
+//! from 0 to 1 over [`TURN_SPAN`] more; an edge of a sliver counts for less
+//! ([`SLIVER`]: its normal turns round for the least move). A vertex takes
+//! the most of its edges', and the weight spreads over [`RINGS`] rings
+//! around it (falling by [`SPREAD`] a ring, a max filter, so it does not
+//! depend on the order of the vertices), so the correction has no edge.
+//!
+//! **Correction.** The crumpled skin is rebuilt the way delta mush rebuilds
+//! a skinned mesh (Mancewicz et al. 2014, *Delta Mush: smoothing
+//! deformations while preserving detail*): the posed skin smoothed over
+//! about [`REACH`] of the mesh (as many Laplacian steps as that takes at
+//! its mean edge, whatever its resolution) has no crumples; the detail the
+//! same smoothing takes off the rest skin, carried by the vertex's sweep
+//! frame, is added back. A vertex moves that way by its crumple weight,
+//! along the skin and out but never in (its rest normal, carried by its
+//! sweep frame, says which way is out): smoothing shrinks what it smooths,
+//! and a twisted phalanx would lose its girth. At rest nothing is crumpled
+//! and nothing moves; the weights, the smoothing and the frames are
+//! continuous in the pose.
+//!
+//! Only the crumpled skin and the rings the smoothing reads around it are
+//! smoothed, so the cost follows the crumples, not the mesh. Allocates
+//! nothing per update.
+
+use glam::{Vec3, Vec3A};
+
+use crate::hand::pipeline::Posed;
+use crate::hand::stages::binding::Bindings;
+use crate::hand::stages::smoothstep;
+use crate::hand::stages::sweep::SweepPoint;
+
+/// Dot product of an edge's two triangle normals where its crumple weight
+/// starts to rise (a fold of about 72°).
+pub const TURN_FROM: f32 = 0.3;
+
+/// How far below where it starts the dot product falls for a weight of 1
+/// (to a fold of about 107° from a flat edge).
+pub const TURN_SPAN: f32 = 0.6;
+
+/// A triangle whose height over its longest side is less than this
+/// fraction of the mesh's mean edge (a sliver, or one squeezed flat) has
+/// a normal that a small move turns round: its edges count for less, down
+/// to nothing for a degenerate one.
+pub const SLIVER: f32 = 0.2;
+
+/// Rings of vertices the crumple weight spreads over.
+pub const RINGS: usize = 2;
+
+/// The weight a ring keeps of the ring inside it.
+pub const SPREAD: f32 = 0.6;
+
+/// How far (metres along the mesh) the smoothing reaches: about the
+/// width of a crumple.
+pub const REACH: f32 = 0.005;
+
+/// An edge between two triangles, and where its crumple weight starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Edge {
+    a: u32,
+    b: u32,
+    left: u32,
+    right: u32,
+    from: f32,
+}
+
+/// The crumple smoothing of one hand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Relax {
+    /// Triangles over welded vertices.
+    tris: Vec<[u32; 3]>,
+    edges: Vec<Edge>,
+    /// A triangle's height (metres, over its longest side) below which its
+    /// normal counts for less.
+    low: f32,
+    /// Welded neighbours of each vertex: `nbr[nbr_start[v]..nbr_start[v + 1]]`.
+    nbr_start: Vec<u32>,
+    nbr: Vec<u32>,
+    /// Each vertex's welded representative, and the vertices that are
+    /// not their own (with it).
+    canon: Vec<u32>,
+    copies: Vec<(u32, u32)>,
+    /// Each welded vertex's sweep, where on it, and the detail the
+    /// smoothing takes off it at rest, in that sweep's frame.
+    frame: Vec<(u8, SweepPoint)>,
+    detail: Vec<Vec3A>,
+    /// Each welded vertex's rest normal, in the same frame.
+    normal_at: Vec<Vec3A>,
+    steps: usize,
+    // Scratch.
+    weight: Vec<f32>,
+    spread: Vec<f32>,
+    before: Vec<f32>,
+    normal: Vec<Vec3A>,
+    /// Vertices the smoothing updates (the crumpled ones and `steps` rings
+    /// around them), and a mark per vertex.
+    region: Vec<u32>,
+    mark: Vec<bool>,
+    smooth: Vec<Vec3>,
+    prev: Vec<Vec3>,
+    relaxed: u32,
+}
+
+impl Relax {
+    /// Prepares the smoothing for a rest mesh (`canon`: each vertex's welded
+    /// representative).
+    #[must_use]
+    pub fn new(rest: &[Vec3], indices: &[u32], canon: &[u32], bindings: &Bindings) -> Relax {
+        let n = rest.len();
+        // Degenerate triangles dropped, and a face given twice counted once.
+        let mut seen = std::collections::HashSet::new();
+        let tris: Vec<[u32; 3]> = indices
+            .chunks_exact(3)
+            .map(|t| [t[0], t[1], t[2]].map(|v| canon[v as usize]))
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .filter(|t| {
+                let mut key = *t;
+                key.sort_unstable();
+                seen.insert(key)
+            })
+            .collect();
+        let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+        let mut edges = 0.0f64;
+        let mut count = 0usize;
+        for t in &tris {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                if !adj[a as usize].contains(&b) {
+                    adj[a as usize].push(b);
+                    adj[b as usize].push(a);
+                    edges += f64::from((rest[a as usize] - rest[b as usize]).length());
+                    count += 1;
+                }
+            }
+        }
+        let mut nbr_start = Vec::with_capacity(n + 1);
+        let mut nbr = Vec::new();
+        nbr_start.push(0);
+        for list in &adj {
+            nbr.extend_from_slice(list);
+            nbr_start.push(nbr.len() as u32);
+        }
+        // A Laplacian step spreads a vertex over about one edge; `k` steps
+        // over about √k edges.
+        let edge = if count == 0 {
+            REACH
+        } else {
+            (edges / count as f64) as f32
+        };
+        let steps = ((REACH / edge.max(1e-6)).powi(2).round() as usize).clamp(1, 32);
+        let frame: Vec<(u8, SweepPoint)> = (0..n)
+            .map(|v| {
+                let k = bindings.primary[v].index();
+                let at = bindings
+                    .of(v)
+                    .iter()
+                    .find(|b| b.sweep as usize == k)
+                    .map_or(SweepPoint::new(0, 0.0), |b| b.at);
+                (k as u8, at)
+            })
+            .collect();
+        // Edges with two triangles, each triangle's side of it.
+        let mut sides: std::collections::HashMap<(u32, u32), Vec<u32>> = Default::default();
+        for (i, t) in tris.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                sides
+                    .entry((a.min(b), a.max(b)))
+                    .or_default()
+                    .push(i as u32);
+            }
+        }
+        let normals: Vec<Vec3A> = tris
+            .iter()
+            .map(|t| Vec3A::from(triangle_normal(rest, t)))
+            .collect();
+
+        let mut edges: Vec<Edge> = sides
+            .into_iter()
+            .filter(|(_, f)| f.len() == 2)
+            .map(|((a, b), f)| Edge {
+                a,
+                b,
+                left: f[0],
+                right: f[1],
+                from: TURN_FROM.min(normals[f[0] as usize].dot(normals[f[1] as usize])),
+            })
+            .collect();
+        edges.sort_unstable_by_key(|e| (e.a, e.b));
+        let mut out = Relax {
+            low: SLIVER * edge,
+            normal: vec![Vec3A::ZERO; tris.len()],
+            edges,
+            tris,
+            nbr_start,
+            nbr,
+            canon: canon.to_vec(),
+            copies: (0..n as u32)
+                .filter(|&v| canon[v as usize] != v)
+                .map(|v| (v, canon[v as usize]))
+                .collect(),
+            frame,
+            detail: vec![Vec3A::ZERO; n],
+            normal_at: vec![Vec3A::ZERO; n],
+            steps,
+            weight: vec![0.0; n],
+            spread: vec![0.0; n],
+            before: vec![0.0; n],
+            region: Vec::with_capacity(n),
+            mark: vec![false; n],
+            smooth: vec![Vec3::ZERO; n],
+            prev: vec![Vec3::ZERO; n],
+            relaxed: 0,
+        };
+        // The detail at rest: every welded vertex, smoothed over the whole
+        // mesh (the region of an update reads the same rings).
+        out.region.clear();
+        for v in 0..n {
+            if out.canon[v] as usize == v && out.nbr_start[v + 1] > out.nbr_start[v] {
+                out.region.push(v as u32);
+                out.mark[v] = true;
+            }
+        }
+        out.smooth_region(rest);
+        for i in 0..out.region.len() {
+            let v = out.region[i] as usize;
+            out.detail[v] = Vec3A::from(rest[v] - out.smooth[v]);
+            out.mark[v] = false;
+        }
+        out.region.clear();
+        for t in &out.tris {
+            let [a, b, c] = t.map(|v| rest[v as usize]);
+            let area = Vec3A::from((b - a).cross(c - a));
+            for &v in t {
+                out.normal_at[v as usize] += area;
+            }
+        }
+        for nrm in &mut out.normal_at {
+            *nrm = nrm.normalize_or_zero();
+        }
+        out
+    }
+
+    /// The rest details go into the sweep frames at rest. Call once with
+    /// the rest pose after [`Relax::new`].
+    pub fn bind(&mut self, rest_pose: &Posed) {
+        for v in 0..self.detail.len() {
+            let (k, at) = self.frame[v];
+            let m = rest_pose.sweeps[k as usize].table.frame(at).0;
+            self.detail[v] = Vec3A::from(m.transpose() * Vec3::from(self.detail[v]));
+            self.normal_at[v] = Vec3A::from(m.transpose() * Vec3::from(self.normal_at[v]));
+        }
+    }
+
+    /// Vertices the last update moved.
+    #[must_use]
+    pub fn relaxed(&self) -> u32 {
+        self.relaxed
+    }
+
+    /// Smooths `self.steps` Laplacian steps over `self.region` (the rest of
+    /// the mesh held), from `p` into `self.smooth`.
+    fn smooth_region(&mut self, p: &[Vec3]) {
+        for &v in &self.region {
+            self.smooth[v as usize] = p[v as usize];
+        }
+        // Neighbours outside the region are read from `p`.
+        for _ in 0..self.steps {
+            for &v in &self.region {
+                self.prev[v as usize] = self.smooth[v as usize];
+            }
+            for &v in &self.region {
+                let v = v as usize;
+                let (a, b) = (self.nbr_start[v] as usize, self.nbr_start[v + 1] as usize);
+                let mut sum = Vec3::ZERO;
+                for &u in &self.nbr[a..b] {
+                    let u = u as usize;
+                    sum += if self.mark[u] { self.prev[u] } else { p[u] };
+                }
+                self.smooth[v] = 0.5 * self.prev[v] + 0.5 * sum / (b - a) as f32;
+            }
+        }
+    }
+
+    /// Smooths the crumpled skin of `positions` (see the module docs).
+    /// Allocates nothing.
+    pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
+        self.relaxed = 0;
+        self.weight.iter_mut().for_each(|w| *w = 0.0);
+        // Each triangle's area vector (twice its area long); the heights only
+        // for the edges that fold.
+        for (n, t) in self.normal.iter_mut().zip(&self.tris) {
+            let (a, b, c) = (
+                Vec3A::from(positions[t[0] as usize]),
+                Vec3A::from(positions[t[1] as usize]),
+                Vec3A::from(positions[t[2] as usize]),
+            );
+            *n = (b - a).cross(c - a);
+        }
+        let height = |t: u32, n: Vec3A| {
+            let [a, b, c] = self.tris[t as usize].map(|v| Vec3A::from(positions[v as usize]));
+            let longest = (b - a)
+                .length_squared()
+                .max((c - b).length_squared())
+                .max((a - c).length_squared());
+            n.length() / longest.sqrt().max(1e-12)
+        };
+        let mut any = false;
+        for e in &self.edges {
+            let (l, r) = (self.normal[e.left as usize], self.normal[e.right as usize]);
+            let lengths = (l.length_squared() * r.length_squared()).sqrt();
+            let dot = l.dot(r);
+            if lengths <= 0.0 || dot >= e.from * lengths {
+                continue;
+            }
+            let trust = smoothstep(height(e.left, l).min(height(e.right, r)) / self.low);
+            let w = smoothstep((e.from - dot / lengths) / TURN_SPAN) * trust;
+            if w > 0.0 {
+                any = true;
+                for v in [e.a, e.b] {
+                    let x = &mut self.weight[v as usize];
+                    *x = x.max(w);
+                }
+            }
+        }
+        if !any {
+            return;
+        }
+        // Spread over the rings around, and gather the region: the weighted
+        // vertices and the rings the smoothing reads.
+        self.region.clear();
+        for v in 0..self.weight.len() {
+            if self.weight[v] > 0.0 {
+                self.region.push(v as u32);
+                self.mark[v] = true;
+            }
+        }
+        let mut ring = 0..self.region.len();
+        for _ in 0..RINGS + self.steps {
+            let end = self.region.len();
+            for i in ring.clone() {
+                let v = self.region[i] as usize;
+                let (a, b) = (self.nbr_start[v] as usize, self.nbr_start[v + 1] as usize);
+                for j in a..b {
+                    let u = self.nbr[j] as usize;
+                    if !self.mark[u] {
+                        self.mark[u] = true;
+                        self.region.push(u as u32);
+                    }
+                }
+            }
+            ring = end..self.region.len();
+        }
+        // The weight spread: `SPREAD` to the power of the distance in rings
+        // times the weight, the most over the crumpled vertices within
+        // `RINGS` (a max filter, each ring read from the one before: the
+        // result does not depend on the order of the vertices).
+        for &v in &self.region {
+            self.spread[v as usize] = self.weight[v as usize];
+        }
+        for _ in 0..RINGS {
+            for &v in &self.region {
+                self.before[v as usize] = self.spread[v as usize];
+            }
+            for &v in &self.region {
+                let v = v as usize;
+                let (a, b) = (self.nbr_start[v] as usize, self.nbr_start[v + 1] as usize);
+                let near = self.nbr[a..b]
+                    .iter()
+                    .filter(|&&u| self.mark[u as usize])
+                    .map(|&u| self.before[u as usize])
+                    .fold(0.0f32, f32::max);
+                self.spread[v] = self.before[v].max(SPREAD * near);
+            }
+        }
+        self.smooth_region(positions);
+        let mut relaxed = 0;
+        for &v in &self.region {
+            let v = v as usize;
+            let w = self.spread[v];
+            self.mark[v] = false;
+            self.spread[v] = 0.0;
+            if w <= 0.0 {
+                continue;
+            }
+            let (k, at) = self.frame[v];
+            let detail = posed.sweeps[k as usize].table.direction(at, self.detail[v]);
+            let target = self.smooth[v] + Vec3::from(detail);
+            // Along the skin and out, never in: smoothing shrinks what it
+            // smooths, and a twisted phalanx would lose its girth.
+            let out = Vec3::from(
+                posed.sweeps[k as usize]
+                    .table
+                    .direction(at, self.normal_at[v]),
+            )
+            .normalize_or_zero();
+            let d = target - positions[v];
+            positions[v] += (d - out * out.dot(d).min(0.0)) * w;
+            relaxed += 1;
+        }
+        // Welded copies follow their representative.
+        for &(v, c) in &self.copies {
+            positions[v as usize] = positions[c as usize];
+        }
+        self.relaxed = relaxed;
+    }
+}
+
+fn triangle_normal(p: &[Vec3], t: &[u32; 3]) -> Vec3 {
+    let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+    (b - a).cross(c - a).normalize_or_zero()
+}

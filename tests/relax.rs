@@ -1,0 +1,78 @@
+//! Smoothing out crumpled skin (`src/hand/stages/relax.rs`): nothing moves
+//! at rest, crossings fall where the skin crumples, and the flesh keeps its
+//! volume. (That animations do not pop with it is `tests/flesh.rs`.)
+
+#[path = "common/hands.rs"]
+mod hands;
+
+use sweephand::hand::pipeline::Options;
+use sweephand::hand::{Hand, Side};
+use sweephand::quality::{intersect, Regions};
+
+fn hands_to_try() -> Vec<(&'static str, Hand)> {
+    vec![
+        ("default", Hand::default_hand(Side::Right, 3000).unwrap()),
+        ("webxr", hands::webxr()),
+        (
+            "default left",
+            Hand::default_hand(Side::Left, 3000).unwrap(),
+        ),
+    ]
+}
+
+fn relax(h: &mut Hand, on: bool) {
+    h.set_options(Options {
+        relax_crumples: on,
+        ..Options::default()
+    });
+}
+
+#[test]
+fn the_rest_pose_moves_nothing() {
+    for (name, mut h) in hands_to_try() {
+        h.set_preset("rest").unwrap();
+        relax(&mut h, false);
+        h.update();
+        let off = h.deformed().to_vec();
+        relax(&mut h, true);
+        h.update();
+        let far = hands::largest_move(&off, h.deformed());
+        assert!(far < 1e-6, "{name}: the rest pose moved {far} m");
+    }
+}
+
+/// At the fist and at thumbs-up the stages before leave the skin crumpled
+/// (the thumb's web, the creases); smoothed, at most half the pairs of
+/// triangles cross, and every segment keeps its volume within 3 %.
+#[test]
+fn crumpled_skin_stops_crossing_itself() {
+    for (name, mut h) in hands_to_try() {
+        let canon = intersect::weld(&h.rest_mesh().positions);
+        let regions = Regions::new(&h);
+        for pose in ["fist", "thumbs-up"] {
+            h.set_preset(pose).unwrap();
+            let mut pairs = [0usize; 2];
+            for (k, on) in [false, true].into_iter().enumerate() {
+                relax(&mut h, on);
+                h.update();
+                pairs[k] = intersect::intersecting_pairs(h.deformed(), h.indices(), &canon).len();
+            }
+            println!("{name} {pose}: {} pairs → {}", pairs[0], pairs[1]);
+            assert!(
+                pairs[0] > 0 && 2 * pairs[1] <= pairs[0],
+                "{name} {pose}: {} pairs without the smoothing, {} with it",
+                pairs[0],
+                pairs[1]
+            );
+            let ratios = regions.ratios(h.deformed());
+            let worst = ratios
+                .iter()
+                .map(|r| (r - 1.0).abs())
+                .fold(0.0f64, f64::max);
+            assert!(
+                worst <= 0.03,
+                "{name} {pose}: a piece off its volume by {worst}"
+            );
+        }
+    }
+}
