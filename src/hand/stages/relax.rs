@@ -87,9 +87,7 @@ pub struct Relax {
     /// Welded neighbours of each vertex: `nbr[nbr_start[v]..nbr_start[v + 1]]`.
     nbr_start: Vec<u32>,
     nbr: Vec<u32>,
-    /// Each vertex's welded representative, and the vertices that are
-    /// not their own (with it).
-    canon: Vec<u32>,
+    /// The vertices that are not their own welded representative, with it.
     copies: Vec<(u32, u32)>,
     /// Each welded vertex's sweep, where on it, and the detail the
     /// smoothing takes off it at rest, in that sweep's frame.
@@ -185,7 +183,6 @@ impl Relax {
             .iter()
             .map(|t| Vec3A::from(triangle_normal(rest, t)))
             .collect();
-
         let mut edges: Vec<Edge> = sides
             .into_iter()
             .filter(|(_, f)| f.len() == 2)
@@ -205,7 +202,6 @@ impl Relax {
             tris,
             nbr_start,
             nbr,
-            canon: canon.to_vec(),
             copies: (0..n as u32)
                 .filter(|&v| canon[v as usize] != v)
                 .map(|v| (v, canon[v as usize]))
@@ -227,7 +223,7 @@ impl Relax {
         // mesh (the region of an update reads the same rings).
         out.region.clear();
         for v in 0..n {
-            if out.canon[v] as usize == v && out.nbr_start[v + 1] > out.nbr_start[v] {
+            if canon[v] as usize == v && out.nbr_start[v + 1] > out.nbr_start[v] {
                 out.region.push(v as u32);
                 out.mark[v] = true;
             }
@@ -252,8 +248,8 @@ impl Relax {
         out
     }
 
-    /// The rest details go into the sweep frames at rest. Call once with
-    /// the rest pose after [`Relax::new`].
+    /// The rest details and normals go into the sweep frames at rest. Call
+    /// once with the rest pose after [`Relax::new`].
     pub fn bind(&mut self, rest_pose: &Posed) {
         for v in 0..self.detail.len() {
             let (k, at) = self.frame[v];
