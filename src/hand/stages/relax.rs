@@ -222,8 +222,8 @@ impl Relax {
         // The detail at rest: every welded vertex, smoothed over the whole
         // mesh (the region of an update reads the same rings).
         out.region.clear();
-        for v in 0..n {
-            if canon[v] as usize == v && out.nbr_start[v + 1] > out.nbr_start[v] {
+        for (v, &c) in canon.iter().enumerate() {
+            if c as usize == v && out.nbr_start[v + 1] > out.nbr_start[v] {
                 out.region.push(v as u32);
                 out.mark[v] = true;
             }
