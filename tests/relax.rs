@@ -6,6 +6,7 @@
 mod hands;
 
 use sweephand::hand::pipeline::Options;
+use sweephand::hand::stages::collide::Shape;
 use sweephand::hand::{Hand, Side};
 use sweephand::quality::{intersect, Regions};
 
@@ -73,6 +74,35 @@ fn crumpled_skin_stops_crossing_itself() {
                 worst <= 0.03,
                 "{name} {pose}: a piece off its volume by {worst}"
             );
+        }
+    }
+}
+
+/// A held object is rigid: no skin the smoothing moves ends up inside it
+/// (a 35 mm ball 4 mm off the middle of the flat palm, grasped).
+#[test]
+fn a_held_ball_keeps_the_skin_out() {
+    for (name, mut h) in hands_to_try() {
+        for u in [0.5, 0.55] {
+            h.set_preset("flat").unwrap();
+            h.update();
+            let basis = h.palm().surface().basis_at(u, 0.5);
+            let (p, n) = h.palm().point_normal(&basis);
+            let radius = 0.035;
+            let id = h
+                .add_object(Shape::Sphere {
+                    center: p + n * (radius + 0.004),
+                    radius,
+                })
+                .unwrap();
+            h.grasp(id).unwrap();
+            h.update();
+            let sink = hands::sink_mm(&h);
+            assert!(
+                sink <= 0.0,
+                "{name} at u = {u}: skin {sink} mm inside the ball"
+            );
+            h.remove_object(id).unwrap();
         }
     }
 }

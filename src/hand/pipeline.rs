@@ -306,6 +306,12 @@ impl Pipeline {
             if self.options.keep_volume {
                 self.flesh.settle(&mut self.deformed);
             }
+            // Objects are rigid: skin the smoothing moved into one goes back
+            // out.
+            if self.options.resolve_collisions {
+                self.response
+                    .keep_out_of_objects(&self.collisions, &mut self.deformed);
+            }
         }
     }
 

@@ -188,6 +188,13 @@ impl Response {
         self.moved += moved + Response::push_out_of_objects(collisions, positions);
     }
 
+    /// Pushes skin inside `collisions`' objects out to their surfaces
+    /// once more (after stages that move skin on their own); counted in
+    /// [`Response::moved`]. Allocates nothing.
+    pub fn keep_out_of_objects(&mut self, collisions: &Collisions, positions: &mut [Vec3]) {
+        self.moved += Response::push_out_of_objects(collisions, positions);
+    }
+
     /// Pushes skin inside `collisions`' objects out to their surfaces (they
     /// are rigid), softly. Returns how many vertices moved. Allocates
     /// nothing.
