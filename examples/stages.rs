@@ -4,11 +4,12 @@
 //! the intersecting triangle pairs, the worst digit segment's volume ratio,
 //! the whole hand's, how deep the skin sinks into the ball, and the time of
 //! one update — for the sweeps alone, + palm surface, + folding,
-//! + the response, + the flesh's volume (every feature), and DQS.
+//! + the response, + the flesh's volume, + the crumples smoothed (every
+//! feature), and DQS.
 //!
 //! Run: `cargo run --release --example stages [-- webxr|default] [fist …]`
 //! (`default-fit`, `webxr-fit`: the same mesh with the skeleton found from
-//! the mesh).
+//! the mesh; a path to an `.obj` or `.stl` hand: that mesh, fitted).
 //! (`PAIRS=1` also counts the pairs by the segments they join: `in1/mi1`
 //! is index P1 against middle P1, segment 0 the palm short of the MCP).
 
