@@ -1,6 +1,7 @@
 //! Counts pairs of non-adjacent skin triangles that intersect (an exact
 //! triangle–triangle test, `tests/common/intersect.rs`) per pose, with
-//! folding and collision response off and on, and breaks them down by part.
+//! folding off and on, then the response (with the flesh and the crumples'
+//! smoothing) off and on, and breaks them down by part.
 //! Run: `cargo run --release --example intersections [default|webxr]`.
 #[path = "../tests/common/hands.rs"]
 mod hands;
@@ -17,9 +18,7 @@ fn part(h: &Hand, v: u32) -> String {
     let s = &h.sweeps()[d.index()];
     let t = h
         .bindings()
-        .of(v as usize)
-        .iter()
-        .find(|b| b.sweep as usize == d.index())
+        .to(v as usize, d.index())
         .map_or(0.0, |b| b.t());
     if t < s.joint_param(1) {
         "palm".into()

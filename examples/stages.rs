@@ -3,9 +3,9 @@
 //! (the 35 mm ball of `docs/quality.md`),
 //! the intersecting triangle pairs, the worst digit segment's volume ratio,
 //! the whole hand's, how deep the skin sinks into the ball, and the time of
-//! one update — for the sweeps alone, + palm surface, + folding,
-//! + the response, + the flesh's volume, + the crumples smoothed (every
-//! feature), and DQS.
+//! one update — for the sweeps alone, then with the palm surface, folding,
+//! the response, the flesh's volume and the crumples smoothed added one at
+//! a time (the last: every feature), and DQS.
 //!
 //! Run: `cargo run --release --example stages [-- webxr|default] [fist …]`
 //! (`default-fit`, `webxr-fit`: the same mesh with the skeleton found from
@@ -119,7 +119,7 @@ fn tri_label(h: &Hand, tri: usize) -> String {
     let v = h.indices()[3 * tri] as usize;
     let b = h.bindings();
     let d = b.primary[v];
-    let Some(item) = b.of(v).iter().find(|i| i.sweep as usize == d.index()) else {
+    let Some(item) = b.to(v, d.index()) else {
         return "?".into();
     };
     let s = &h.sweeps()[d.index()];

@@ -6,23 +6,11 @@
 mod hands;
 
 use sweephand::hand::pipeline::Options;
-use sweephand::hand::{Hand, Side};
 use sweephand::quality::Regions;
-
-fn both() -> Vec<(&'static str, Hand)> {
-    vec![
-        ("default", Hand::default_hand(Side::Right, 3000).unwrap()),
-        ("webxr", hands::webxr()),
-        (
-            "default left",
-            Hand::default_hand(Side::Left, 3000).unwrap(),
-        ),
-    ]
-}
 
 #[test]
 fn the_rest_pose_is_left_as_it_is() {
-    for (name, mut h) in both() {
+    for (name, mut h) in hands::test_hands() {
         h.set_preset("rest").unwrap();
         h.update();
         let on = h.deformed().to_vec();
@@ -41,7 +29,7 @@ fn the_rest_pose_is_left_as_it_is() {
 /// to a tenth.
 #[test]
 fn alone_it_gives_every_piece_its_volume_back() {
-    for (name, mut h) in both() {
+    for (name, mut h) in hands::test_hands() {
         let regions = Regions::new(&h);
         for pose in ["fist", "point", "pinch", "thumbs-up"] {
             h.set_preset(pose).unwrap();
@@ -117,7 +105,7 @@ fn animations_do_not_pop() {
         relax_crumples: false,
         ..Options::default()
     };
-    for (name, mut h) in both().into_iter().take(2) {
+    for (name, mut h) in hands::test_hands().into_iter().take(2) {
         let flat = h.preset("flat").unwrap();
         let fist = h.preset("fist").unwrap();
         let id = hands::hold_ball(&mut h);

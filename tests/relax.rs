@@ -6,20 +6,8 @@
 mod hands;
 
 use sweephand::hand::pipeline::Options;
-use sweephand::hand::stages::collide::Shape;
-use sweephand::hand::{Hand, Side};
+use sweephand::hand::Hand;
 use sweephand::quality::{intersect, Regions};
-
-fn hands_to_try() -> Vec<(&'static str, Hand)> {
-    vec![
-        ("default", Hand::default_hand(Side::Right, 3000).unwrap()),
-        ("webxr", hands::webxr()),
-        (
-            "default left",
-            Hand::default_hand(Side::Left, 3000).unwrap(),
-        ),
-    ]
-}
 
 fn relax(h: &mut Hand, on: bool) {
     h.set_options(Options {
@@ -30,7 +18,7 @@ fn relax(h: &mut Hand, on: bool) {
 
 #[test]
 fn the_rest_pose_moves_nothing() {
-    for (name, mut h) in hands_to_try() {
+    for (name, mut h) in hands::test_hands() {
         h.set_preset("rest").unwrap();
         relax(&mut h, false);
         h.update();
@@ -47,7 +35,7 @@ fn the_rest_pose_moves_nothing() {
 /// triangles cross, and every segment keeps its volume within 3 %.
 #[test]
 fn crumpled_skin_stops_crossing_itself() {
-    for (name, mut h) in hands_to_try() {
+    for (name, mut h) in hands::test_hands() {
         let canon = intersect::weld(&h.rest_mesh().positions);
         let regions = Regions::new(&h);
         for pose in ["fist", "thumbs-up"] {
@@ -82,20 +70,9 @@ fn crumpled_skin_stops_crossing_itself() {
 /// (a 35 mm ball 4 mm off the middle of the flat palm, grasped).
 #[test]
 fn a_held_ball_keeps_the_skin_out() {
-    for (name, mut h) in hands_to_try() {
+    for (name, mut h) in hands::test_hands() {
         for u in [0.5, 0.55] {
-            h.set_preset("flat").unwrap();
-            h.update();
-            let basis = h.palm().surface().basis_at(u, 0.5);
-            let (p, n) = h.palm().point_normal(&basis);
-            let radius = 0.035;
-            let id = h
-                .add_object(Shape::Sphere {
-                    center: p + n * (radius + 0.004),
-                    radius,
-                })
-                .unwrap();
-            h.grasp(id).unwrap();
+            let id = hands::hold_ball_at(&mut h, u);
             h.update();
             let sink = hands::sink_mm(&h);
             assert!(

@@ -130,7 +130,7 @@ impl Regions {
                     if b.primary[v] != d {
                         continue;
                     }
-                    let Some(item) = b.of(v).iter().find(|i| i.sweep as usize == d.index()) else {
+                    let Some(item) = b.to(v, d.index()) else {
                         continue;
                     };
                     if item.t() >= lo && item.t() < hi {

@@ -46,12 +46,30 @@ pub fn load(which: &str) -> Hand {
     }
 }
 
+/// The default hand at 3,000 vertices, right and left, and the WebXR
+/// hand: small enough for many poses in a test.
+pub fn test_hands() -> Vec<(&'static str, Hand)> {
+    vec![
+        ("default", Hand::default_hand(Side::Right, 3000).unwrap()),
+        ("webxr", webxr()),
+        (
+            "default left",
+            Hand::default_hand(Side::Left, 3000).unwrap(),
+        ),
+    ]
+}
+
 /// A 35 mm ball resting 4 mm off the middle of the flat palm, grasped.
 /// Returns its id.
 pub fn hold_ball(h: &mut Hand) -> u32 {
+    hold_ball_at(h, 0.55)
+}
+
+/// The same ball over the palm surface's point `(u, 0.5)`.
+pub fn hold_ball_at(h: &mut Hand, u: f32) -> u32 {
     h.set_preset("flat").unwrap();
     h.update();
-    let basis = h.palm().surface().basis_at(0.55, 0.5);
+    let basis = h.palm().surface().basis_at(u, 0.5);
     let (p, n) = h.palm().point_normal(&basis);
     let radius = 0.035;
     let id = h

@@ -112,6 +112,13 @@ impl Bindings {
     pub fn of(&self, v: usize) -> &[Binding] {
         &self.items[self.offsets[v] as usize..self.offsets[v + 1] as usize]
     }
+
+    /// Vertex `v`'s binding to sweep `sweep` (an index into the five), if
+    /// its weight there was kept.
+    #[must_use]
+    pub fn to(&self, v: usize, sweep: usize) -> Option<&Binding> {
+        self.of(v).iter().find(|b| b.sweep as usize == sweep)
+    }
 }
 
 /// Where a vertex sits relative to one sweep.

@@ -165,13 +165,7 @@ impl Flesh {
         }
         let palm = first[5];
         let pieces = palm + 1;
-        let t_on = |v: usize, k: usize| {
-            bindings
-                .of(v)
-                .iter()
-                .find(|b| b.sweep as usize == k)
-                .map_or(0.0, |b| b.t())
-        };
+        let t_on = |v: usize, k: usize| bindings.to(v, k).map_or(0.0, |b| b.t());
         // Place along digit k: the phalanx index plus the fraction of it
         // (negative before the MCP, in units of the first phalanx).
         let place = |k: usize, t: f32| {
@@ -196,7 +190,7 @@ impl Flesh {
         let mut shares = Vec::with_capacity(n);
         for v in 0..n {
             let k = bindings.primary[v].index();
-            let Some(b) = bindings.of(v).iter().find(|b| b.sweep as usize == k) else {
+            let Some(b) = bindings.to(v, k) else {
                 continue;
             };
             let last = cuts[k].len() - 2;

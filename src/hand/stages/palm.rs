@@ -317,9 +317,7 @@ impl Palm {
                 let own: f32 = (0..3)
                     .map(|c| {
                         let w = bindings
-                            .of(sp.corners[c] as usize)
-                            .iter()
-                            .find(|b| b.sweep as usize == digit.index())
+                            .to(sp.corners[c] as usize, digit.index())
                             .map_or(0.0, |b| b.weight);
                         sp.weights[c] * w
                     })

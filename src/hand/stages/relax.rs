@@ -97,17 +97,16 @@ pub struct Relax {
     normal_at: Vec<Vec3A>,
     steps: usize,
     // Scratch.
-    weight: Vec<f32>,
+    /// Each vertex's crumple weight, spread (zero outside the region).
     spread: Vec<f32>,
     before: Vec<f32>,
     normal: Vec<Vec3A>,
-    /// Vertices the smoothing updates (the crumpled ones and `steps` rings
-    /// around them), and a mark per vertex.
+    /// Vertices the smoothing updates (the crumpled ones and `RINGS +
+    /// steps` rings around them), and a mark per vertex.
     region: Vec<u32>,
     mark: Vec<bool>,
     smooth: Vec<Vec3>,
     prev: Vec<Vec3>,
-    relaxed: u32,
 }
 
 impl Relax {
@@ -160,11 +159,7 @@ impl Relax {
         let frame: Vec<(u8, SweepPoint)> = (0..n)
             .map(|v| {
                 let k = bindings.primary[v].index();
-                let at = bindings
-                    .of(v)
-                    .iter()
-                    .find(|b| b.sweep as usize == k)
-                    .map_or(SweepPoint::new(0, 0.0), |b| b.at);
+                let at = bindings.to(v, k).map_or(SweepPoint::new(0, 0.0), |b| b.at);
                 (k as u8, at)
             })
             .collect();
@@ -179,9 +174,12 @@ impl Relax {
                     .push(i as u32);
             }
         }
-        let normals: Vec<Vec3A> = tris
+        let areas: Vec<Vec3A> = tris
             .iter()
-            .map(|t| Vec3A::from(triangle_normal(rest, t)))
+            .map(|t| {
+                let [a, b, c] = t.map(|v| Vec3A::from(rest[v as usize]));
+                (b - a).cross(c - a)
+            })
             .collect();
         let mut edges: Vec<Edge> = sides
             .into_iter()
@@ -191,7 +189,11 @@ impl Relax {
                 b,
                 left: f[0],
                 right: f[1],
-                from: TURN_FROM.min(normals[f[0] as usize].dot(normals[f[1] as usize])),
+                from: TURN_FROM.min(
+                    areas[f[0] as usize]
+                        .normalize_or_zero()
+                        .dot(areas[f[1] as usize].normalize_or_zero()),
+                ),
             })
             .collect();
         edges.sort_unstable_by_key(|e| (e.a, e.b));
@@ -210,14 +212,12 @@ impl Relax {
             detail: vec![Vec3A::ZERO; n],
             normal_at: vec![Vec3A::ZERO; n],
             steps,
-            weight: vec![0.0; n],
             spread: vec![0.0; n],
             before: vec![0.0; n],
             region: Vec::with_capacity(n),
             mark: vec![false; n],
             smooth: vec![Vec3::ZERO; n],
             prev: vec![Vec3::ZERO; n],
-            relaxed: 0,
         };
         // The detail at rest: every welded vertex, smoothed over the whole
         // mesh (the region of an update reads the same rings).
@@ -235,11 +235,9 @@ impl Relax {
             out.mark[v] = false;
         }
         out.region.clear();
-        for t in &out.tris {
-            let [a, b, c] = t.map(|v| rest[v as usize]);
-            let area = Vec3A::from((b - a).cross(c - a));
+        for (t, area) in out.tris.iter().zip(&areas) {
             for &v in t {
-                out.normal_at[v as usize] += area;
+                out.normal_at[v as usize] += *area;
             }
         }
         for nrm in &mut out.normal_at {
@@ -257,12 +255,6 @@ impl Relax {
             self.detail[v] = Vec3A::from(m.transpose() * Vec3::from(self.detail[v]));
             self.normal_at[v] = Vec3A::from(m.transpose() * Vec3::from(self.normal_at[v]));
         }
-    }
-
-    /// Vertices the last update moved.
-    #[must_use]
-    pub fn relaxed(&self) -> u32 {
-        self.relaxed
     }
 
     /// Smooths `self.steps` Laplacian steps over `self.region` (the rest of
@@ -292,8 +284,6 @@ impl Relax {
     /// Smooths the crumpled skin of `positions` (see the module docs).
     /// Allocates nothing.
     pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
-        self.relaxed = 0;
-        self.weight.iter_mut().for_each(|w| *w = 0.0);
         // Each triangle's area vector (twice its area long); the heights only
         // for the edges that fold.
         for (n, t) in self.normal.iter_mut().zip(&self.tris) {
@@ -312,36 +302,39 @@ impl Relax {
                 .max((a - c).length_squared());
             n.length() / longest.sqrt().max(1e-12)
         };
-        let mut any = false;
+        // The crumpled vertices start the region.
+        self.region.clear();
         for e in &self.edges {
             let (l, r) = (self.normal[e.left as usize], self.normal[e.right as usize]);
-            let lengths = (l.length_squared() * r.length_squared()).sqrt();
+            // Most edges are far from folding: told from the squares,
+            // without a square root.
             let dot = l.dot(r);
-            if lengths <= 0.0 || dot >= e.from * lengths {
+            let squares = l.length_squared() * r.length_squared();
+            if squares <= 0.0 || (dot >= 0.0 && dot * dot >= e.from * e.from.abs() * squares) {
+                continue;
+            }
+            let lengths = squares.sqrt();
+            if dot >= e.from * lengths {
                 continue;
             }
             let trust = smoothstep(height(e.left, l).min(height(e.right, r)) / self.low);
             let w = smoothstep((e.from - dot / lengths) / TURN_SPAN) * trust;
             if w > 0.0 {
-                any = true;
                 for v in [e.a, e.b] {
-                    let x = &mut self.weight[v as usize];
-                    *x = x.max(w);
+                    let v = v as usize;
+                    if !self.mark[v] {
+                        self.mark[v] = true;
+                        self.region.push(v as u32);
+                    }
+                    self.spread[v] = self.spread[v].max(w);
                 }
             }
         }
-        if !any {
+        if self.region.is_empty() {
             return;
         }
-        // Spread over the rings around, and gather the region: the weighted
-        // vertices and the rings the smoothing reads.
-        self.region.clear();
-        for v in 0..self.weight.len() {
-            if self.weight[v] > 0.0 {
-                self.region.push(v as u32);
-                self.mark[v] = true;
-            }
-        }
+        // The rings around that the weight spreads over and the smoothing
+        // reads.
         let mut ring = 0..self.region.len();
         for _ in 0..RINGS + self.steps {
             let end = self.region.len();
@@ -362,9 +355,6 @@ impl Relax {
         // times the weight, the most over the crumpled vertices within
         // `RINGS` (a max filter, each ring read from the one before: the
         // result does not depend on the order of the vertices).
-        for &v in &self.region {
-            self.spread[v as usize] = self.weight[v as usize];
-        }
         for _ in 0..RINGS {
             for &v in &self.region {
                 self.before[v as usize] = self.spread[v as usize];
@@ -381,7 +371,6 @@ impl Relax {
             }
         }
         self.smooth_region(positions);
-        let mut relaxed = 0;
         for &v in &self.region {
             let v = v as usize;
             let w = self.spread[v];
@@ -403,17 +392,10 @@ impl Relax {
             .normalize_or_zero();
             let d = target - positions[v];
             positions[v] += (d - out * out.dot(d).min(0.0)) * w;
-            relaxed += 1;
         }
         // Welded copies follow their representative.
         for &(v, c) in &self.copies {
             positions[v as usize] = positions[c as usize];
         }
-        self.relaxed = relaxed;
     }
-}
-
-fn triangle_normal(p: &[Vec3], t: &[u32; 3]) -> Vec3 {
-    let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
-    (b - a).cross(c - a).normalize_or_zero()
 }

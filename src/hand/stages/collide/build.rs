@@ -57,10 +57,7 @@ impl Lists {
 /// palm (and back of the hand) short of the digit's sphere chain.
 fn digit_of(bindings: &Bindings, v: usize, start: &[f32; 5]) -> Option<(Digit, f32)> {
     let d = bindings.primary[v];
-    let b = bindings
-        .of(v)
-        .iter()
-        .find(|b| b.sweep as usize == d.index())?;
+    let b = bindings.to(v, d.index())?;
     (b.t() >= start[d.index()] && b.weight > 0.5).then(|| (d, b.t()))
 }
 
@@ -118,7 +115,7 @@ impl Collisions {
                     if d != s.digit {
                         return None;
                     }
-                    let b = bindings.of(v).iter().find(|b| b.sweep as usize == k)?;
+                    let b = bindings.to(v, k)?;
                     Some((v, t, b.local))
                 })
                 .collect();

@@ -518,7 +518,7 @@ impl SkinContact {
                 if bindings.primary[v] != s.digit {
                     continue;
                 }
-                let Some(b) = bindings.of(v).iter().find(|b| b.sweep as usize == k) else {
+                let Some(b) = bindings.to(v, k) else {
                     continue;
                 };
                 if b.weight <= 0.5 || b.t() < s0 || (b.t() < judge && b.weight < BASE_OWN) {
