@@ -83,3 +83,30 @@ fn a_held_ball_keeps_the_skin_out() {
         }
     }
 }
+
+/// A half-turned thumb crumples at its MCP; the smoothing must not thin it
+/// there (the twist target, 0.95 of the rest radius), on the full default
+/// hand and the WebXR hand (the 3,000-vertex hands are
+/// `tests/quality.rs`'s).
+#[test]
+fn a_twisted_thumb_keeps_its_girth() {
+    use sweephand::hand::Side;
+    use sweephand::quality::{twist_tests, TwistGauge};
+    for (name, mut h) in [
+        ("default", Hand::default_hand(Side::Right, 7500).unwrap()),
+        ("webxr", hands::webxr()),
+    ] {
+        h.set_preset("rest").unwrap();
+        let (_, bone) = twist_tests()[0];
+        let gauge = TwistGauge::new(&h, bone);
+        relax(&mut h, true);
+        for deg in [120.0f32, 150.0, 165.0, 180.0] {
+            h.update_twisted(bone, deg.to_radians());
+            let r = gauge.ratio(h.deformed(), h.bone_frames());
+            assert!(
+                r >= 0.95,
+                "{name}: the thumb keeps {r} of its radius at {deg}°"
+            );
+        }
+    }
+}

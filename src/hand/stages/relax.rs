@@ -25,7 +25,8 @@
 //! same smoothing takes off the rest skin, carried by the vertex's sweep
 //! frame, is added back. A vertex moves that way by its crumple weight,
 //! along the skin and out but never in (its rest normal, carried by its
-//! sweep frame, says which way is out): smoothing shrinks what it smooths,
+//! sweep frame, says which way is out), and never more than [`THIN`] of its
+//! distance nearer its sweep's axis: smoothing shrinks what it smooths,
 //! and a twisted phalanx would lose its girth. At rest nothing is crumpled
 //! and nothing moves; the weights, the smoothing and the frames are
 //! continuous in the pose.
@@ -64,6 +65,11 @@ pub const SPREAD: f32 = 0.6;
 /// How far (metres along the mesh) the smoothing reaches: about the
 /// width of a crumple.
 pub const REACH: f32 = 0.005;
+
+/// The most of its distance from its sweep's axis the smoothing takes off
+/// a vertex: a pleat standing out comes in a little, a twisted digit does
+/// not thin.
+pub const THIN: f32 = 0.1;
 
 /// An edge between two triangles, and where its crumple weight starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -391,7 +397,25 @@ impl Relax {
             )
             .normalize_or_zero();
             let d = target - positions[v];
-            positions[v] += (d - out * out.dot(d).min(0.0)) * w;
+            let moved = positions[v] + (d - out * out.dot(d).min(0.0)) * w;
+            // Nor much nearer the sweep's axis: where the rest normal leans
+            // along the digit (its base, a joint's flare), moving along the
+            // skin can still take a twisted digit in.
+            let (m, o) = posed.sweeps[k as usize].table.frame(at);
+            let (was, now) = (
+                m.transpose() * (positions[v] - o),
+                m.transpose() * (moved - o),
+            );
+            let (r0, r1) = (
+                was.truncate().length() * (1.0 - THIN),
+                now.truncate().length(),
+            );
+            positions[v] = if r1 < r0 && r1 > 1e-9 {
+                let s = r0 / r1;
+                m * Vec3::new(now.x * s, now.y * s, now.z) + o
+            } else {
+                moved
+            };
         }
         // Welded copies follow their representative.
         for &(v, c) in &self.copies {
