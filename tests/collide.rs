@@ -584,20 +584,21 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
 /// The widest gap the response leaves between pads that touched. The
 /// target is half a millimetre; the response's soft floor stops each skin
 /// its gap and clearance (0.35 mm) plus up to half its soft zone short of
-/// the interface, so pads that barely touch end farther apart than pads
-/// pressed together: at the WebXR hand's `ok` (its skin contact maps
-/// filled between the coarse mesh's vertices) 0.62 mm, a miss of 0.12 mm;
-/// the default hand's pads 0.0–0.4 mm.
-const PAD_STANDOFF: f32 = 0.00065;
+/// the interface, and its second pass (after the flesh) pushes once more,
+/// so pads that barely touch end farther apart than pads pressed together:
+/// at the WebXR hand's pinch and ok (its skin contact maps filled between
+/// the coarse mesh's vertices) 0.72–0.81 mm, a miss of 0.3 mm; the default
+/// hand's pads within 0.0–0.4 mm.
+const PAD_STANDOFF: f32 = 0.00085;
 
-/// Where a fitted pose brings the thumb's and the index's pads together
-/// (pinch and ok: their skins within half a millimetre before the
-/// response), the response leaves them meeting: neither one inside the
+/// The fitted pinch and ok bring the thumb's and the index's pads together
+/// (no more than half a millimetre apart before the response, judged on
+/// the skin: the WebXR hand's tip spheres met with its pads 2.75 mm
+/// apart), and the response leaves them meeting: neither one inside the
 /// other by more than half a millimetre, nor a gap between them of more
 /// than [`PAD_STANDOFF`].
 #[test]
 fn the_pads_of_a_pinch_meet() {
-    let mut judged = 0;
     for (name, mut h) in hands_with_a_left_one() {
         let gauge = ContactGauge::new(&Regions::new(&h));
         let pads = |h: &Hand| {
@@ -618,10 +619,11 @@ fn the_pads_of_a_pinch_meet() {
                 before * 1e3,
                 after * 1e3
             );
-            if before.abs() > 0.0005 {
-                continue;
-            }
-            judged += 1;
+            assert!(
+                before <= 0.0005,
+                "{name} {pose}: the fit leaves the pads {} mm apart",
+                before * 1e3
+            );
             assert!(
                 (-0.0005..=PAD_STANDOFF).contains(&after),
                 "{name} {pose}: the pads are {} mm apart",
@@ -629,5 +631,4 @@ fn the_pads_of_a_pinch_meet() {
             );
         }
     }
-    assert!(judged >= 4, "only {judged} poses bring the pads together");
 }

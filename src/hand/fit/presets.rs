@@ -252,8 +252,9 @@ impl<'a> Fitter<'a> {
     }
 
     /// Brings the thumb and index tips together so that their spheres
-    /// overlap by [`PRESS`], moving the thumb's CMC, MCP and IP and the
-    /// index's flexions as little as it can.
+    /// overlap by [`PRESS`], and on until their skins (Eq. (1) alone)
+    /// touch if the spheres met first, moving the thumb's CMC, MCP and IP
+    /// and the index's flexions as little as it can.
     fn close_pinch(&mut self, base: &Pose) -> Pose {
         let collisions = &self.stages.collisions;
         let thumb = collisions.digit_spheres(Digit::Thumb);
@@ -266,10 +267,35 @@ impl<'a> Fitter<'a> {
         let target = spheres[ti].radius + spheres[ii].radius - PRESS;
         let mut dofs = thumb_dofs();
         dofs.extend(flex_dofs(Digit::Index));
-        self.descend(base, &dofs, &|h: &Fitter| {
+        let near = self.descend(base, &dofs, &|h: &Fitter| {
             let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
             (c.centre_on(ti, sweeps) - c.centre_on(ii, sweeps)).length() - target
-        })
+        });
+        // Spheres stand off the skin where it is narrower than they are (a
+        // coarse mesh's pads): where the skins are still apart, they close
+        // on the skin until they touch (judged as the skin contact judges
+        // them; beyond its reach, the spheres' gap stands in).
+        let scratch = std::cell::RefCell::new((
+            vec![Vec3::ZERO; self.stages.bindings.primary.len()],
+            self.stages.skin.clone(),
+        ));
+        let skin_gap = |h: &Fitter| {
+            let mut guard = scratch.borrow_mut();
+            let (skin, contact) = &mut *guard;
+            binding::reconstruct(&h.stages.bindings, &h.posed, skin);
+            match contact.depth_with_thumb(Digit::Index, &h.posed, skin) {
+                Some(depth) => -depth,
+                None => {
+                    let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
+                    (c.centre_on(ti, sweeps) - c.centre_on(ii, sweeps)).length() - target
+                }
+            }
+        };
+        self.pose_sweeps(&near);
+        if skin_gap(self) <= 0.0 {
+            return near;
+        }
+        self.descend(&near, &dofs, &skin_gap)
     }
 
     /// Lays the thumb onto the curled fingers: it closes from an open
