@@ -587,7 +587,7 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
 /// the interface, and its second pass (after the flesh) pushes once more,
 /// so pads that barely touch end farther apart than pads pressed together:
 /// at the WebXR hand's pinch and ok (its skin contact maps filled between
-/// the coarse mesh's vertices) 0.72–0.81 mm, a miss of 0.3 mm; the default
+/// the coarse mesh's vertices) 0.63–0.72 mm, a miss of 0.2 mm; the default
 /// hand's pads within 0.0–0.4 mm.
 const PAD_STANDOFF: f32 = 0.00085;
 
