@@ -307,3 +307,31 @@ fn the_fit_follows_the_mesh_when_it_is_moved_or_mirrored() {
         );
     }
 }
+
+/// A fitted skeleton places the thumb's base elsewhere than the file's rig:
+/// on the WebXR mesh the fist's index tip lay 10 mm deep in it while the
+/// collision spheres (which start past the thumb's metacarpal) barely
+/// touched, and the response crushed the tip to 0.42 of its volume. The
+/// fit now judges the laid thumb on the skin too: every segment keeps its
+/// volume at the fitted fist, thumbs-up and point, as on the own rig.
+#[test]
+fn a_fitted_hands_fist_does_not_crush_a_fingertip() {
+    use sweephand::quality::Regions;
+    let own = hands::webxr();
+    let m = own.rest_mesh();
+    let mut h = Hand::from_mesh(&m.positions, &m.indices, None).unwrap();
+    let regions = Regions::new(&h);
+    let segments = regions.regions.len() - 2;
+    for pose in ["fist", "thumbs-up", "point"] {
+        h.set_preset(pose).unwrap();
+        h.update();
+        let r = regions.ratios(h.deformed());
+        for (g, &v) in regions.regions[..segments].iter().zip(&r[..segments]) {
+            assert!(
+                (0.97..=1.03).contains(&v),
+                "fitted WebXR {pose}: {} keeps {v} of its volume",
+                g.name
+            );
+        }
+    }
+}

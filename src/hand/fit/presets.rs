@@ -25,6 +25,13 @@ pub const PRESS: f32 = 0.001;
 /// How far (metres) a grasping digit's skin presses into the object.
 pub const GRASP_PRESS: f32 = 0.0005;
 
+/// How deep (metres) a thumb laid on the fingers of a fist may lie in a
+/// finger's skin (Eq. (1) alone) before the response: a fist's thumb
+/// presses the fingers' flesh in, which the skin contact resolves (it
+/// eases out only from half a digit's radius in, ~4 mm); a fingertip
+/// deeper than this in the thumb's base is crushed flat by it.
+pub const THUMB_SINK: f32 = 0.003;
+
 const STEPS: usize = 12;
 
 /// One curl: the DOFs scaled together and the range of the scale.
@@ -301,8 +308,9 @@ impl<'a> Fitter<'a> {
     /// Lays the thumb onto the curled fingers: it closes from an open
     /// thumb (out in front of the palm, or to the side if that one already
     /// touches) along a straight path in its DOFs toward the preset's
-    /// thumb, and stops where it first presses [`PRESS`] onto the fingers or
-    /// the palm.
+    /// thumb, and stops where it first presses onto the fingers or the
+    /// palm: its spheres [`PRESS`] into theirs, or its skin
+    /// [`THUMB_SINK`] into a finger's.
     fn lay_thumb(&mut self, base: &Pose) -> Pose {
         // Open thumbs to close from, tried in turn until one is clear of the
         // fingers: in front of the palm, then out to the side.
@@ -312,11 +320,25 @@ impl<'a> Fitter<'a> {
             [-60.0, 5.0, 0.0, 0.0, 0.0],
         ];
         let fingers = Digit::FINGERS;
-        let depth = |h: &mut Fitter, pose: &Pose| {
+        // How far past pressing the thumb is: on the spheres, or on the skin
+        // (Eq. (1) alone, judged as the skin contact judges it) where the
+        // spheres do not reach (the thumb's metacarpal and the base of its
+        // first phalanx: a finger's tip can lie deep in them while the
+        // spheres barely touch).
+        let mut skin = vec![Vec3::ZERO; self.stages.bindings.primary.len()];
+        let mut contact = self.stages.skin.clone();
+        let mut depth = |h: &mut Fitter, pose: &Pose| {
             h.pose_sweeps(pose);
             let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
-            c.depth_between(Digit::Thumb, &fingers, sweeps)
-                .max(c.depth_in_rest_palm(Digit::Thumb, sweeps))
+            let spheres = c
+                .depth_between(Digit::Thumb, &fingers, sweeps)
+                .max(c.depth_in_rest_palm(Digit::Thumb, sweeps));
+            binding::reconstruct(&h.stages.bindings, &h.posed, &mut skin);
+            let on_skin = fingers
+                .iter()
+                .filter_map(|&f| contact.depth_with_thumb(f, &h.posed, &skin))
+                .fold(f32::NEG_INFINITY, f32::max);
+            spheres.max(on_skin - THUMB_SINK + PRESS)
         };
         if depth(self, base) < PRESS {
             return *base;
@@ -333,7 +355,8 @@ impl<'a> Fitter<'a> {
             if depth(self, &at(0.0)) >= PRESS {
                 continue;
             }
-            return at(first_press(|s| depth(self, &at(s)) >= PRESS));
+            let s = first_press(|s| depth(self, &at(s)) >= PRESS);
+            return at(s);
         }
         *base
     }
