@@ -355,8 +355,7 @@ impl<'a> Fitter<'a> {
             if depth(self, &at(0.0)) >= PRESS {
                 continue;
             }
-            let s = first_press(|s| depth(self, &at(s)) >= PRESS);
-            return at(s);
+            return at(first_press(|s| depth(self, &at(s)) >= PRESS));
         }
         *base
     }

@@ -411,8 +411,7 @@ impl Relax {
                 now.truncate().length(),
             );
             positions[v] = if r1 < r0 && r1 > 1e-9 {
-                let s = r0 / r1;
-                m * Vec3::new(now.x * s, now.y * s, now.z) + o
+                moved + m * (Vec3::new(now.x, now.y, 0.0) * (r0 / r1 - 1.0))
             } else {
                 moved
             };
