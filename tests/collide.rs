@@ -584,12 +584,11 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
 /// The widest gap the response leaves between pads that touched. The
 /// target is half a millimetre; the response's soft floor stops each skin
 /// its gap and clearance (0.35 mm) plus up to half its soft zone short of
-/// the interface, and its second pass (after the flesh) pushes once more,
-/// so pads that barely touch end farther apart than pads pressed together:
-/// at the WebXR hand's pinch and ok (its skin contact maps filled between
-/// the coarse mesh's vertices) 0.63–0.72 mm, a miss of 0.2 mm; the default
-/// hand's pads within 0.0–0.4 mm.
-const PAD_STANDOFF: f32 = 0.00085;
+/// the interface, so pads that barely touch end farther apart than pads
+/// pressed together: at the WebXR hand's `ok` (its skin contact maps filled
+/// between the coarse mesh's vertices) 0.52 mm, a miss of 0.02 mm; its
+/// pinch 0.46 mm; the default hand's pads within −0.1–0.3 mm.
+const PAD_STANDOFF: f32 = 0.00055;
 
 /// The fitted pinch and ok bring the thumb's and the index's pads together
 /// (no more than half a millimetre apart before the response, judged on

@@ -18,6 +18,7 @@ use crate::hand::model::dof::{Bends, Pose};
 use crate::hand::model::mesh::{compute_normals, Mesh, WeldMap};
 use crate::hand::model::skeleton::{Digit, Rig, BONE_COUNT, JOINT_COUNT};
 use crate::hand::stages::binding::{self, Bindings};
+use crate::hand::stages::collide::skin::SKIN_SOFT_AGAIN;
 use crate::hand::stages::collide::{Collisions, Response, Settings, SkinContact};
 use crate::hand::stages::flesh::{Flesh, BULGE_SOFT};
 use crate::hand::stages::fold::Folding;
@@ -290,7 +291,8 @@ impl Pipeline {
             if self.options.resolve_collisions {
                 self.response
                     .apply_within(&self.collisions, &mut self.deformed, BULGE_SOFT);
-                self.skin.apply(posed, &mut self.deformed);
+                self.skin
+                    .apply_within(posed, &mut self.deformed, SKIN_SOFT_AGAIN);
             }
             // Those passes take back some of the flesh given (a bulge beside a
             // crease crosses its plane again): one more step gives it back.

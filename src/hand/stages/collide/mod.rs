@@ -38,9 +38,11 @@
 //! the edge of what is tested (culled by angles, beside a plane's disc) ease
 //! in, so an animated pose does not snap. With the flesh stage on, the
 //! pipeline runs the response (and the skin contact) once more after it,
-//! with the narrower soft zone
-//! [`crate::hand::stages::flesh::BULGE_SOFT`], so the bulges stay out of
-//! the contacts.
+//! with the narrower soft zones
+//! [`crate::hand::stages::flesh::BULGE_SOFT`] (and
+//! [`skin::SKIN_SOFT_AGAIN`] between the thumb and the fingers), so the
+//! bulges stay out of the contacts and parted skins are not pushed apart
+//! again.
 //!
 //! Files: [`part`] (what touches), [`settings`] (sampling), `build`
 //! (primitives at rest), [`objects`], `detect`, [`respond`], [`skin`] and

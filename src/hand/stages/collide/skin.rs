@@ -64,6 +64,12 @@ const SECTORS: usize = 24;
 /// this is not moved.
 pub const SKIN_SOFT: f32 = 0.0005;
 
+/// Soft zone (metres) of the thumb–finger push in the pass after the flesh
+/// stage ([`SkinContact::apply_within`]). A soft floor pushes skin within
+/// its zone a little each time it is applied; with the first pass's zone
+/// the second left the WebXR hand's pinch pads 0.72 mm apart (0.46 now).
+pub const SKIN_SOFT_AGAIN: f32 = 0.0001;
+
 /// Rest overlap is forgiven within this distance (metres, along the skin)
 /// of where the vertex was at rest relative to the other digit, and fades
 /// out over as much again.
@@ -802,6 +808,14 @@ impl SkinContact {
     /// Moves both skins of the thumb and each finger it touches to the
     /// interface between them. Allocates nothing.
     pub fn apply(&mut self, posed: &Posed, positions: &mut [Vec3]) {
+        self.apply_within(posed, positions, SKIN_SOFT);
+    }
+
+    /// [`SkinContact::apply`] with a soft zone of `soft` metres between the
+    /// thumb and the fingers (the palm's skin keeps [`SKIN_SOFT`]): the
+    /// pass after the flesh stage uses [`SKIN_SOFT_AGAIN`], so that skins
+    /// the first pass already parted are not pushed apart once more.
+    pub fn apply_within(&mut self, posed: &Posed, positions: &mut [Vec3], soft: f32) {
         for (k, map) in self.maps.iter_mut().enumerate() {
             map.move_to(&posed.sweeps[k].table);
         }
@@ -838,8 +852,10 @@ impl SkinContact {
                                 // past the stretch's ends and near the axis (inside
                                 // [`CORE`] of the radius), where `θ` and the way out
                                 // swing round for the least move of the point.
-                                let amount = soft_push_within(-part * depth - CLEAR, SKIN_SOFT)
-                                    * known.min(1.0)
+                                let amount = soft_push_within(
+                                    -part * depth - CLEAR,
+                                    if a == PALM { SKIN_SOFT } else { soft },
+                                ) * known.min(1.0)
                                     * pl.fade
                                     * smoothstep(pl.d / (CORE * r));
                                 if amount > 0.0 {
