@@ -587,7 +587,7 @@ fn a_grasped_ball_meets_the_skin_of_the_thumb_and_fingers() {
 /// the interface, so pads that barely touch end farther apart than pads
 /// pressed together: at the WebXR hand's `ok` (its skin contact maps filled
 /// between the coarse mesh's vertices) 0.52 mm, a miss of 0.02 mm; its
-/// pinch 0.46 mm; the default hand's pads within −0.1–0.3 mm.
+/// pinch 0.46 mm; the default hand's pads within 0.0–0.4 mm.
 const PAD_STANDOFF: f32 = 0.00055;
 
 /// The fitted pinch and ok bring the thumb's and the index's pads together
