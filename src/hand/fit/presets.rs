@@ -17,6 +17,7 @@ use crate::hand::model::dof::{self, Axis, Joint, Pose, DOF_COUNT};
 use crate::hand::model::skeleton::{Digit, Rig};
 use crate::hand::pipeline::{Pipeline, Posed};
 use crate::hand::stages::binding;
+use crate::hand::stages::collide::SkinContact;
 use crate::hand::stages::palm::Palm;
 
 /// How far (metres) the primitives of a fitted contact overlap.
@@ -99,6 +100,43 @@ fn first_press(mut presses: impl FnMut(f32) -> bool) -> f32 {
         }
     }
     hi
+}
+
+/// The skin rebuilt by Eq. (1) alone and judged as the skin contact
+/// judges it, for the fits the collision spheres cannot decide (they stand
+/// off a coarse mesh's pads and do not cover the thumb's metacarpal).
+struct SkinJudge {
+    skin: Vec<Vec3>,
+    contact: SkinContact,
+}
+
+impl SkinJudge {
+    fn new(stages: &Pipeline) -> SkinJudge {
+        SkinJudge {
+            skin: vec![Vec3::ZERO; stages.bindings.primary.len()],
+            contact: stages.skin.clone(),
+        }
+    }
+
+    /// Rebuilds the skin on the sweeps of `posed`.
+    fn rebuild(&mut self, stages: &Pipeline, posed: &Posed) {
+        binding::reconstruct(&stages.bindings, posed, &mut self.skin);
+    }
+
+    /// How deep (metres) the rebuilt skins of the thumb and any of
+    /// `fingers` lie in each other, the deepest (negative: the narrowest
+    /// gap); `None` when none is within the contact's reach
+    /// ([`SkinContact::depth_with_thumb`]).
+    fn with_thumb(
+        &mut self,
+        posed: &Posed,
+        fingers: impl IntoIterator<Item = Digit>,
+    ) -> Option<f32> {
+        fingers
+            .into_iter()
+            .filter_map(|f| self.contact.depth_with_thumb(f, posed, &self.skin))
+            .reduce(f32::max)
+    }
 }
 
 /// A hand's skeleton posed for fitting, beside the hand's own stages.
@@ -224,8 +262,13 @@ impl<'a> Fitter<'a> {
     /// Coordinate descent on `dofs` from `base`, minimising `gap(hand)²`
     /// (metres, evaluated on the posed sweeps) plus a pull toward `base`:
     /// a millimetre of gap weighs as much as 10° of drift.
-    fn descend(&mut self, base: &Pose, dofs: &[usize], gap: &dyn Fn(&Fitter) -> f32) -> Pose {
-        let cost = |h: &mut Fitter, pose: &Pose| {
+    fn descend(
+        &mut self,
+        base: &Pose,
+        dofs: &[usize],
+        gap: &mut dyn FnMut(&Fitter) -> f32,
+    ) -> Pose {
+        let mut cost = |h: &mut Fitter, pose: &Pose| {
             h.pose_sweeps(pose);
             let drift: f32 = dofs
                 .iter()
@@ -274,35 +317,28 @@ impl<'a> Fitter<'a> {
         let target = spheres[ti].radius + spheres[ii].radius - PRESS;
         let mut dofs = thumb_dofs();
         dofs.extend(flex_dofs(Digit::Index));
-        let near = self.descend(base, &dofs, &|h: &Fitter| {
+        let sphere_gap = move |h: &Fitter| {
             let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
             (c.centre_on(ti, sweeps) - c.centre_on(ii, sweeps)).length() - target
-        });
+        };
+        let mut by_spheres = sphere_gap;
+        let near = self.descend(base, &dofs, &mut by_spheres);
         // Spheres stand off the skin where it is narrower than they are (a
         // coarse mesh's pads): where the skins are still apart, they close
-        // on the skin until they touch (judged as the skin contact judges
-        // them; beyond its reach, the spheres' gap stands in).
-        let scratch = std::cell::RefCell::new((
-            vec![Vec3::ZERO; self.stages.bindings.primary.len()],
-            self.stages.skin.clone(),
-        ));
-        let skin_gap = |h: &Fitter| {
-            let mut guard = scratch.borrow_mut();
-            let (skin, contact) = &mut *guard;
-            binding::reconstruct(&h.stages.bindings, &h.posed, skin);
-            match contact.depth_with_thumb(Digit::Index, &h.posed, skin) {
-                Some(depth) => -depth,
-                None => {
-                    let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
-                    (c.centre_on(ti, sweeps) - c.centre_on(ii, sweeps)).length() - target
-                }
-            }
+        // on the skin until they touch (beyond the skin contact's reach,
+        // the spheres' gap stands in).
+        let mut judge = SkinJudge::new(self.stages);
+        let mut skin_gap = |h: &Fitter| {
+            judge.rebuild(h.stages, &h.posed);
+            judge
+                .with_thumb(&h.posed, [Digit::Index])
+                .map_or_else(|| sphere_gap(h), |depth| -depth)
         };
         self.pose_sweeps(&near);
         if skin_gap(self) <= 0.0 {
             return near;
         }
-        self.descend(&near, &dofs, &skin_gap)
+        self.descend(&near, &dofs, &mut skin_gap)
     }
 
     /// Lays the thumb onto the curled fingers: it closes from an open
@@ -325,19 +361,17 @@ impl<'a> Fitter<'a> {
         // spheres do not reach (the thumb's metacarpal and the base of its
         // first phalanx: a finger's tip can lie deep in them while the
         // spheres barely touch).
-        let mut skin = vec![Vec3::ZERO; self.stages.bindings.primary.len()];
-        let mut contact = self.stages.skin.clone();
+        let mut judge = SkinJudge::new(self.stages);
         let mut depth = |h: &mut Fitter, pose: &Pose| {
             h.pose_sweeps(pose);
             let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
             let spheres = c
                 .depth_between(Digit::Thumb, &fingers, sweeps)
                 .max(c.depth_in_rest_palm(Digit::Thumb, sweeps));
-            binding::reconstruct(&h.stages.bindings, &h.posed, &mut skin);
-            let on_skin = fingers
-                .iter()
-                .filter_map(|&f| contact.depth_with_thumb(f, &h.posed, &skin))
-                .fold(f32::NEG_INFINITY, f32::max);
+            judge.rebuild(h.stages, &h.posed);
+            let on_skin = judge
+                .with_thumb(&h.posed, fingers)
+                .unwrap_or(f32::NEG_INFINITY);
             spheres.max(on_skin - THUMB_SINK + PRESS)
         };
         if depth(self, base) < PRESS {
@@ -394,8 +428,7 @@ impl<'a> Fitter<'a> {
                     .collect()
             })
             .collect();
-        let mut skin = vec![Vec3::ZERO; bindings.primary.len()];
-        let mut contact = self.stages.skin.clone();
+        let mut judge = SkinJudge::new(self.stages);
         // How far past pressing digit `d` is (positive: it presses), on the
         // object and on the digits `placed` before it that the skin contact
         // judges against it (the thumb and a finger): its skin (Eq. (1)
@@ -403,21 +436,20 @@ impl<'a> Fitter<'a> {
         // collision spheres, which stand off it).
         let mut depth = |h: &mut Fitter, pose: &Pose, d: Digit, placed: &[Digit]| -> (f32, f32) {
             h.pose_sweeps(pose);
-            binding::reconstruct(&h.stages.bindings, &h.posed, &mut skin);
+            judge.rebuild(h.stages, &h.posed);
             let sunk = skin_of[d.index()]
                 .iter()
-                .map(|&v| -shape.distance(skin[v as usize]).0)
+                .map(|&v| -shape.distance(judge.skin[v as usize]).0)
                 .fold(f32::NEG_INFINITY, f32::max)
                 - GRASP_PRESS;
             // The finger of each thumb–finger pair among them.
-            let on_digits = placed
-                .iter()
-                .filter_map(|&e| match d {
-                    Digit::Thumb => Some(e),
-                    _ => (e == Digit::Thumb).then_some(d),
-                })
-                .filter_map(|f| contact.depth_with_thumb(f, &h.posed, &skin))
-                .fold(f32::NEG_INFINITY, f32::max)
+            let fingers = placed.iter().filter_map(|&e| match d {
+                Digit::Thumb => Some(e),
+                _ => (e == Digit::Thumb).then_some(d),
+            });
+            let on_digits = judge
+                .with_thumb(&h.posed, fingers)
+                .unwrap_or(f32::NEG_INFINITY)
                 - GRASP_PRESS;
             (sunk, on_digits)
         };

@@ -385,23 +385,18 @@ impl Relax {
             if w <= 0.0 {
                 continue;
             }
+            // The vertex's sweep frame carries its rest detail and normal.
             let (k, at) = self.frame[v];
-            let detail = posed.sweeps[k as usize].table.direction(at, self.detail[v]);
-            let target = self.smooth[v] + Vec3::from(detail);
+            let (m, o) = posed.sweeps[k as usize].table.frame(at);
+            let target = self.smooth[v] + m * Vec3::from(self.detail[v]);
             // Along the skin and out, never in: smoothing shrinks what it
             // smooths, and a twisted phalanx would lose its girth.
-            let out = Vec3::from(
-                posed.sweeps[k as usize]
-                    .table
-                    .direction(at, self.normal_at[v]),
-            )
-            .normalize_or_zero();
+            let out = (m * Vec3::from(self.normal_at[v])).normalize_or_zero();
             let d = target - positions[v];
             let moved = positions[v] + (d - out * out.dot(d).min(0.0)) * w;
             // Nor much nearer the sweep's axis: where the rest normal leans
             // along the digit (its base, a joint's flare), moving along the
             // skin can still take a twisted digit in.
-            let (m, o) = posed.sweeps[k as usize].table.frame(at);
             let (was, now) = (
                 m.transpose() * (positions[v] - o),
                 m.transpose() * (moved - o),

@@ -828,6 +828,7 @@ impl SkinContact {
                 let Some(part) = share(a, b) else {
                     continue;
                 };
+                let soft = if a == PALM { SKIN_SOFT } else { soft };
                 let map = &self.maps[b];
                 let table = &posed.sweeps[b].table;
                 for (k, vs) in self.owned[a].chunks(CHUNK).enumerate() {
@@ -852,10 +853,8 @@ impl SkinContact {
                                 // past the stretch's ends and near the axis (inside
                                 // [`CORE`] of the radius), where `θ` and the way out
                                 // swing round for the least move of the point.
-                                let amount = soft_push_within(
-                                    -part * depth - CLEAR,
-                                    if a == PALM { SKIN_SOFT } else { soft },
-                                ) * known.min(1.0)
+                                let amount = soft_push_within(-part * depth - CLEAR, soft)
+                                    * known.min(1.0)
                                     * pl.fade
                                     * smoothstep(pl.d / (CORE * r));
                                 if amount > 0.0 {
