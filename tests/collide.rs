@@ -631,3 +631,53 @@ fn the_pads_of_a_pinch_meet() {
         }
     }
 }
+
+/// Pairs of intersecting triangles between two neighbouring fingers (by
+/// the main digit of each triangle's vertices).
+fn neighbour_pairs(h: &Hand) -> usize {
+    let canon = intersect::weld(&h.rest_mesh().positions);
+    let digit = |t: u32| {
+        let vs = &h.indices()[3 * t as usize..3 * t as usize + 3];
+        let d = h.bindings().primary[vs[0] as usize];
+        vs.iter()
+            .all(|&v| h.bindings().primary[v as usize] == d)
+            .then_some(d.index())
+    };
+    intersect::intersecting_pairs(h.deformed(), h.indices(), &canon)
+        .into_iter()
+        .filter(|&(a, b)| match (digit(a), digit(b)) {
+            (Some(a), Some(b)) => a > 0 && b > 0 && a.abs_diff(b) == 1,
+            _ => false,
+        })
+        .count()
+}
+
+/// A finger curled beside a straight one (pointing, a victory sign) swings
+/// its first phalanx's base past the straight one's side, short of where
+/// the sphere chains start: the web spheres keep them apart, on every hand
+/// no more crossings between neighbouring fingers than dual quaternion
+/// skinning leaves, nor in all (measured, sweeps / DQS: WebXR point 0 / 24
+/// pairs in all, 52 before the web spheres).
+#[test]
+fn a_curled_finger_does_not_pass_through_its_straight_neighbour() {
+    use sweephand::hand::baseline::skinning::Method;
+    for (name, mut h) in hands() {
+        for pose in ["point", "victory"] {
+            h.set_preset(pose).unwrap();
+            let mut count = [(0, 0); 2];
+            for (k, m) in [Method::Sweep, Method::Dqs].into_iter().enumerate() {
+                h.set_method(m);
+                h.update();
+                count[k] = (neighbour_pairs(&h), intersections(&h));
+            }
+            h.set_method(Method::Sweep);
+            println!("{name} {pose}: (neighbours, all) sweeps {:?}, dqs {:?}", count[0], count[1]);
+            assert!(
+                count[0].0 <= count[1].0 && count[0].1 <= count[1].1,
+                "{name} {pose}: sweeps (neighbours, all) {:?}, dqs {:?}",
+                count[0],
+                count[1]
+            );
+        }
+    }
+}

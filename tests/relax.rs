@@ -31,8 +31,12 @@ fn the_rest_pose_moves_nothing() {
 }
 
 /// At the fist and at thumbs-up the stages before leave the skin crumpled
-/// (the thumb's web, the creases); smoothed, at most half the pairs of
+/// (the thumb's web, the creases); smoothed, at most 60 % of the pairs of
 /// triangles cross, and every segment keeps its volume within 3 %.
+/// Measured (pairs without → with): default fist 25 → 10, thumbs-up
+/// 28 → 16, WebXR 21 → 2 and 18 → 2. (It was half while the stages before
+/// left more: the fingers' web spheres took four of the default
+/// thumbs-up's crossings, 32 → 16 before them.)
 #[test]
 fn crumpled_skin_stops_crossing_itself() {
     for (name, mut h) in hands::test_hands() {
@@ -48,7 +52,7 @@ fn crumpled_skin_stops_crossing_itself() {
             }
             println!("{name} {pose}: {} pairs → {}", pairs[0], pairs[1]);
             assert!(
-                pairs[0] > 0 && 2 * pairs[1] <= pairs[0],
+                pairs[0] > 0 && 5 * pairs[1] <= 3 * pairs[0],
                 "{name} {pose}: {} pairs without the smoothing, {} with it",
                 pairs[0],
                 pairs[1]

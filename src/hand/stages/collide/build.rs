@@ -23,6 +23,10 @@ pub struct SphereSpec {
     pub radius: f32,
     /// Whether it is one of the extra spheres at an IP, PIP or DIP joint.
     pub joint: bool,
+    /// Whether it is one of a finger's web spheres, from its MCP to where
+    /// its chain starts (see [`super::Collisions`]): only a neighbouring
+    /// finger's spheres meet it.
+    pub web: bool,
     pub(super) at: SweepPoint,
     /// Offset in the sweep frame (the fingertip's sphere sits past `t = 1`).
     pub(super) local: Vec3,
@@ -80,16 +84,27 @@ impl Collisions {
     ) -> Result<Collisions, HandError> {
         settings.validate()?;
         let n = rest.len();
-        // Where each digit's chain starts: past the web.
+        // Where each digit's chain starts: past the web; a finger's web
+        // spheres from its MCP up to there.
         let mut start = [0.0f32; 5];
+        let mut web = [0.0f32; 5];
         for s in sweeps {
             let (a, b) = (s.joint_param(1), s.joint_param(2));
             // The thumb has no web past its MCP; the fingers do.
             let past = if s.digit == Digit::Thumb { 0.2 } else { 0.35 };
             start[s.digit.index()] = a + past * (b - a);
+            web[s.digit.index()] = if s.digit == Digit::Thumb {
+                start[s.digit.index()]
+            } else {
+                a
+            };
         }
+        // The skin the chains carry (the palm planes carry the rest), and
+        // the skin the web spheres carry.
         let owner: Vec<Option<(Digit, f32)>> =
             (0..n).map(|v| digit_of(bindings, v, &start)).collect();
+        let web_owner: Vec<Option<(Digit, f32)>> =
+            (0..n).map(|v| digit_of(bindings, v, &web)).collect();
         let mut spheres = Vec::new();
         let mut digit_range = [(0, 0); 5];
         let mut centres = Vec::new();
@@ -99,33 +114,54 @@ impl Collisions {
             let length = s.key_length();
             let t0 = start[k];
             let count = (((1.0 - t0) * length / settings.sphere_spacing).ceil() as usize).max(1);
-            let mut ts: Vec<(f32, bool)> = (0..=count)
-                .map(|i| (t0 + (1.0 - t0) * i as f32 / count as f32, false))
+            // (t, at a joint, over the web)
+            let mut ts: Vec<(f32, bool, bool)> = (0..=count)
+                .map(|i| (t0 + (1.0 - t0) * i as f32 / count as f32, false, false))
                 .collect();
+            let w0 = web[k];
+            let webs = ((t0 - w0) * length / settings.sphere_spacing).ceil() as usize;
+            ts.extend((0..webs).map(|i| (w0 + (t0 - w0) * i as f32 / webs as f32, false, true)));
             let last = s.digit.joints().len() - 1;
             for j in 2..last {
-                ts.push((s.joint_param(j), true));
+                ts.push((s.joint_param(j), true, false));
             }
             ts.sort_by(|a, b| a.0.total_cmp(&b.0));
             let half = 0.5 * (1.0 - t0) / count as f32;
-            // The digit's own vertices, with t and in-plane distance.
-            let own: Vec<(usize, f32, Vec3)> = (0..n)
-                .filter_map(|v| {
-                    let (d, t) = owner[v]?;
-                    if d != s.digit {
-                        return None;
-                    }
-                    let b = bindings.to(v, k)?;
-                    Some((v, t, b.local))
-                })
-                .collect();
-            for &(t, joint) in &ts {
-                let mut ds: Vec<f32> = own
+            // The digit's own vertices, with t and their offsets: the
+            // chain's, and the web spheres' (from the MCP on).
+            let own_of = |owner: &[Option<(Digit, f32)>]| -> Vec<(usize, f32, Vec3)> {
+                (0..n)
+                    .filter_map(|v| {
+                        let (d, t) = owner[v]?;
+                        if d != s.digit {
+                            return None;
+                        }
+                        let b = bindings.to(v, k)?;
+                        Some((v, t, b.local))
+                    })
+                    .collect()
+            };
+            let (own, own_web) = (own_of(&owner), own_of(&web_owner));
+            // Each sphere's radius: the 90th percentile of the binding
+            // distances of the digit's own skin around its `t` (a web
+            // sphere: of their lateral parts, the way a neighbour meets it).
+            let window = half.max(1.0 / (SAMPLES - 1) as f32);
+            let radius_at = |t: f32, web: bool| {
+                let mut ds: Vec<f32> = (if web { &own_web } else { &own })
                     .iter()
-                    .filter(|(_, tv, _)| (tv - t).abs() <= half.max(1.0 / (SAMPLES - 1) as f32))
-                    .map(|(_, _, l)| l.truncate().length())
+                    .filter(|(_, tv, _)| (tv - t).abs() <= window)
+                    .map(|(_, _, l)| {
+                        if web {
+                            l.x.abs()
+                        } else {
+                            l.truncate().length()
+                        }
+                    })
                     .collect();
-                let Some(radius) = percentile(&mut ds, 0.9) else {
+                percentile(&mut ds, 0.9)
+            };
+            for &(t, joint, web) in &ts {
+                let Some(radius) = radius_at(t, web) else {
                     continue;
                 };
                 let at = SweepPoint::at(t);
@@ -146,6 +182,7 @@ impl Collisions {
                     t,
                     radius,
                     joint,
+                    web,
                     at,
                     local,
                 });
@@ -160,6 +197,7 @@ impl Collisions {
         for (i, sp) in spheres.iter().enumerate() {
             let c = centres[i];
             for v in 0..n {
+                let owner = if sp.web { &web_owner } else { &owner };
                 if owner[v].is_some_and(|(d, _)| d == sp.digit)
                     && (rest[v] - c).length() < 2.2 * sp.radius
                 {

@@ -85,8 +85,13 @@ impl Collisions {
                 // The skin contact resolves the thumb's contacts; the
                 // spheres only report them.
                 let spheres_push = !skin::judged(a, b);
+                // The web spheres only between neighbouring fingers.
+                let webs = a > 0 && b - a == 1;
                 for i in self.digit_range[a].0..self.digit_range[a].1 {
                     for j in self.digit_range[b].0..self.digit_range[b].1 {
+                        if !webs && (self.spheres[i].web || self.spheres[j].web) {
+                            continue;
+                        }
                         let (ci, cj) = (self.centres[i], self.centres[j]);
                         let (ri, rj) = (self.spheres[i].radius, self.spheres[j].radius);
                         let d = cj - ci;
@@ -129,6 +134,9 @@ impl Collisions {
             }
             let pa = Part::Digit(Digit::ALL[a]);
             for i in self.digit_range[a].0..self.digit_range[a].1 {
+                if self.spheres[i].web {
+                    continue;
+                }
                 let (c, r) = (self.centres[i], self.spheres[i].radius);
                 for k in 0..self.planes.len() {
                     let (s, n) = (self.plane_points[k], self.plane_normals[k]);
@@ -182,6 +190,9 @@ impl Collisions {
             let obj = self.objects[oi];
             let po = Part::Object(obj.id);
             for i in 0..self.spheres.len() {
+                if self.spheres[i].web {
+                    continue;
+                }
                 let (c, r) = (self.centres[i], self.spheres[i].radius);
                 let (dist, n) = obj.shape.distance(c);
                 if dist < r {

@@ -9,7 +9,14 @@
 //! and DIP joint. A sphere's radius comes from the binding distances `d` of
 //! the digit's own vertices around its `t` (the 90th percentile, so the
 //! sphere holds the skin's widest extent); the last sphere sits inside the
-//! fingertip's cap. Tangent planes sit at sampled `(u, v)` of the
+//! fingertip's cap. A finger also has web spheres from its MCP up to where
+//! its chain starts, as wide as the skin it owns there reaches sideways
+//! (the 90th percentile of its lateral offsets): only a neighbouring
+//! finger's spheres meet them, since the thumb's contacts are judged on the
+//! skin and the palm planes and objects meet the chain. A finger curled
+//! past a straight neighbour (pointing, a victory sign) swings its first
+//! phalanx's base through the other's side, where the chains do not reach.
+//! Tangent planes sit at sampled `(u, v)` of the
 //! palm-control surface (a grid of step [`Settings::plane_step`] over the
 //! palm proper, `u` up to [`PALM_U`]), each standing for a disc of 0.6 of
 //! the distance to its neighbours. All of them move with the sweeps and the
