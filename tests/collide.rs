@@ -656,12 +656,12 @@ fn neighbour_pairs(h: &Hand) -> usize {
 /// its first phalanx's base past the straight one's side, short of where
 /// the sphere chains start: the web spheres keep them apart, on every hand
 /// no more crossings between neighbouring fingers than dual quaternion
-/// skinning leaves, nor in all (measured, sweeps / DQS: WebXR point 0 / 24
+/// skinning leaves, nor in all, on a left hand as on a right one (measured, sweeps / DQS: WebXR point 0 / 24
 /// pairs in all, 52 before the web spheres).
 #[test]
 fn a_curled_finger_does_not_pass_through_its_straight_neighbour() {
     use sweephand::hand::baseline::skinning::Method;
-    for (name, mut h) in hands() {
+    for (name, mut h) in hands_with_a_left_one() {
         for pose in ["point", "victory"] {
             h.set_preset(pose).unwrap();
             let mut count = [(0, 0); 2];
