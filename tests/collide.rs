@@ -671,7 +671,10 @@ fn a_curled_finger_does_not_pass_through_its_straight_neighbour() {
                 count[k] = (neighbour_pairs(&h), intersections(&h));
             }
             h.set_method(Method::Sweep);
-            println!("{name} {pose}: (neighbours, all) sweeps {:?}, dqs {:?}", count[0], count[1]);
+            println!(
+                "{name} {pose}: (neighbours, all) sweeps {:?}, dqs {:?}",
+                count[0], count[1]
+            );
             assert!(
                 count[0].0 <= count[1].0 && count[0].1 <= count[1].1,
                 "{name} {pose}: sweeps (neighbours, all) {:?}, dqs {:?}",
