@@ -656,12 +656,25 @@ fn neighbour_pairs(h: &Hand) -> usize {
 /// its first phalanx's base past the straight one's side, short of where
 /// the sphere chains start: the web spheres keep them apart, on every hand
 /// no more crossings between neighbouring fingers than dual quaternion
-/// skinning leaves, nor in all, on a left hand as on a right one (measured, sweeps / DQS: WebXR point 0 / 24
-/// pairs in all, 52 before the web spheres).
+/// skinning leaves, nor in all, on a left hand as on a right one (every
+/// finger has web spheres, the thumb none). Measured, sweeps / DQS: WebXR
+/// point 0 / 24 pairs in all, 52 before the web spheres; that row is the
+/// one the web spheres decide, the default hands' rows (8–55 against
+/// 91–217) guard against a regression.
 #[test]
 fn a_curled_finger_does_not_pass_through_its_straight_neighbour() {
     use sweephand::hand::baseline::skinning::Method;
     for (name, mut h) in hands_with_a_left_one() {
+        for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+            let spheres = h.collisions().spheres();
+            let webs = spheres.iter().filter(|s| s.web && s.digit == d).count();
+            assert!(webs > 0, "{name}: no web spheres on {d:?}");
+        }
+        assert!(!h
+            .collisions()
+            .spheres()
+            .iter()
+            .any(|s| s.web && s.digit == Digit::Thumb));
         for pose in ["point", "victory"] {
             h.set_preset(pose).unwrap();
             let mut count = [(0, 0); 2];

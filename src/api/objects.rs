@@ -22,6 +22,9 @@ export interface CollisionDebug {
   sphereParts: Uint8Array;
   /** 1 for the extra spheres at IP, PIP and DIP joints. */
   jointSpheres: Uint8Array;
+  /** 1 for a finger's web spheres (from its MCP to where its chain starts),
+   * which only a neighbouring finger's spheres meet. */
+  webSpheres: Uint8Array;
   /** Tangent planes on the palm surface: point x, y, z, unit normal x, y, z, disc radius each. */
   planes: Float32Array;
   /** The joints' cross-sectional (fold) planes: point x, y, z, unit normal x, y, z each. */
@@ -184,6 +187,12 @@ impl JsHand {
             &o,
             "jointSpheres",
             &js_sys::Uint8Array::from(&joints[..]).into(),
+        );
+        let webs: Vec<u8> = c.spheres().iter().map(|s| u8::from(s.web)).collect();
+        set(
+            &o,
+            "webSpheres",
+            &js_sys::Uint8Array::from(&webs[..]).into(),
         );
         let mut planes = Vec::new();
         for (p, n, r) in c.planes() {

@@ -24,6 +24,7 @@ const PALM_POINT: Rgba = [0.45, 0.3, 0.85, 1.0];
 const PALM_MOVING: Rgba = [0.92, 0.12, 0.1, 1.0];
 const SPHERE: Rgba = [0.3, 0.72, 0.86, 1.0];
 const JOINT_SPHERE: Rgba = [1.0, 0.74, 0.18, 1.0];
+const WEB_SPHERE: Rgba = [0.62, 0.5, 0.95, 1.0];
 const PLANE: Rgba = [0.3, 0.78, 0.42, 0.22];
 const PLANE_NORMAL: Rgba = [0.08, 0.4, 0.16, 0.9];
 const CONTACT: Rgba = [1.0, 0.1, 0.08, 1.0];
@@ -262,8 +263,14 @@ pub fn build(
     let c = hand.collisions();
     if shown.on("spheres") {
         for (sp, p) in c.spheres().iter().zip(c.centres()) {
-            out.under
-                .sphere(*p, sp.radius, if sp.joint { JOINT_SPHERE } else { SPHERE });
+            let colour = if sp.joint {
+                JOINT_SPHERE
+            } else if sp.web {
+                WEB_SPHERE
+            } else {
+                SPHERE
+            };
+            out.under.sphere(*p, sp.radius, colour);
         }
     }
     if shown.on("planes") {

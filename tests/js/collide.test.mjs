@@ -124,6 +124,11 @@ test('options: folding and the response can be turned off and read back; interva
   assert.equal(after.planes.length % 7, 0);
   assert.equal(after.foldPlanes.length, 6 * (3 + 4 * 3), 'a fold plane at 3 thumb and 12 finger joints');
   assert.ok(after.jointSpheres.reduce((a, b) => a + b, 0) === 9, 'joint spheres at the IP, PIPs and DIPs');
+  assert.equal(after.webSpheres.length, after.sphereParts.length);
+  for (let finger = 1; finger <= 4; finger++) {
+    assert.ok(after.webSpheres.some((w, i) => w === 1 && after.sphereParts[i] === finger), `web spheres on finger ${finger}`);
+  }
+  assert.ok(after.webSpheres.every((w, i) => w === 0 || after.sphereParts[i] !== 0), 'no web spheres on the thumb');
   hand.free();
 });
 

@@ -58,7 +58,7 @@ impl Lists {
 }
 
 /// Which digit, and how far along it, a vertex's skin is: `None` for the
-/// palm (and back of the hand) short of the digit's sphere chain.
+/// palm (and back of the hand) short of `start` on its digit.
 fn digit_of(bindings: &Bindings, v: usize, start: &[f32; 5]) -> Option<(Digit, f32)> {
     let d = bindings.primary[v];
     let b = bindings.to(v, d.index())?;

@@ -51,7 +51,7 @@ impl Collisions {
         if let Some(r) = response.as_deref_mut() {
             r.clear();
         }
-        // Bounding sphere of each digit's chain.
+        // Bounding sphere of each digit's spheres (its web spheres too).
         let mut bounds = [(Vec3::ZERO, 0.0f32); 5];
         for (k, &(lo, hi)) in self.digit_range.iter().enumerate() {
             if lo == hi {
