@@ -669,6 +669,11 @@ fn a_curled_finger_does_not_pass_through_its_straight_neighbour() {
             let spheres = h.collisions().spheres();
             let webs = spheres.iter().filter(|s| s.web && s.digit == d).count();
             assert!(webs > 0, "{name}: no web spheres on {d:?}");
+            assert_eq!(h.collisions().web_spheres(d).len(), webs, "{name} {d:?}");
+            assert!(h
+                .collisions()
+                .web_spheres(d)
+                .all(|i| spheres[i].web && spheres[i].digit == d));
         }
         assert!(!h
             .collisions()

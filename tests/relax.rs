@@ -34,9 +34,10 @@ fn the_rest_pose_moves_nothing() {
 /// (the thumb's web, the creases); smoothed, at most 60 % of the pairs of
 /// triangles cross, and every segment keeps its volume within 3 %.
 /// Measured (pairs without → with): default fist 25 → 10, thumbs-up
-/// 28 → 16, WebXR 21 → 2 and 18 → 2. (It was half while the stages before
-/// left more: the fingers' web spheres took four of the default
-/// thumbs-up's crossings, 32 → 16 before them.)
+/// 28 → 16, WebXR 38 → 6 and 39 → 6 (21 → 2 and 18 → 2 before the web
+/// spheres). (It was half while the stages before left more: the fingers'
+/// web spheres took four of the default thumbs-up's crossings, 32 → 16
+/// before them.)
 #[test]
 fn crumpled_skin_stops_crossing_itself() {
     for (name, mut h) in hands::test_hands() {

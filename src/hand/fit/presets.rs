@@ -317,12 +317,11 @@ impl<'a> Fitter<'a> {
         let target = spheres[ti].radius + spheres[ii].radius - PRESS;
         let mut dofs = thumb_dofs();
         dofs.extend(flex_dofs(Digit::Index));
-        let sphere_gap = move |h: &Fitter| {
+        let mut sphere_gap = |h: &Fitter| {
             let (c, sweeps) = (&h.stages.collisions, &h.posed.sweeps);
             (c.centre_on(ti, sweeps) - c.centre_on(ii, sweeps)).length() - target
         };
-        let mut by_spheres = sphere_gap;
-        let near = self.descend(base, &dofs, &mut by_spheres);
+        let near = self.descend(base, &dofs, &mut sphere_gap);
         // Spheres stand off the skin where it is narrower than they are (a
         // coarse mesh's pads): where the skins are still apart, they close
         // on the skin until they touch (beyond the skin contact's reach,

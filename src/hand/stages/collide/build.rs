@@ -99,14 +99,17 @@ impl Collisions {
                 a
             };
         }
-        // The skin the chains carry (the palm planes carry the rest), and
-        // the skin the web spheres carry.
-        let owner: Vec<Option<(Digit, f32)>> =
-            (0..n).map(|v| digit_of(bindings, v, &start)).collect();
+        // The skin the web spheres and the chains carry, and the chains'
+        // alone (the palm planes carry the rest).
         let web_owner: Vec<Option<(Digit, f32)>> =
             (0..n).map(|v| digit_of(bindings, v, &web)).collect();
+        let owner: Vec<Option<(Digit, f32)>> = web_owner
+            .iter()
+            .map(|o| o.filter(|&(d, t)| t >= start[d.index()]))
+            .collect();
         let mut spheres = Vec::new();
         let mut digit_range = [(0, 0); 5];
+        let mut web_from = [0; 5];
         let mut centres = Vec::new();
         for s in sweeps {
             let k = s.digit.index();
@@ -187,7 +190,9 @@ impl Collisions {
                     local,
                 });
             }
-            digit_range[k] = (first, spheres.len());
+            let webs = spheres[first..].iter().take_while(|s| s.web).count();
+            web_from[k] = first;
+            digit_range[k] = (first + webs, spheres.len());
         }
         // Each sphere's skin: the digit's own vertices within 2.2 radii.
         let mut sphere_vertices = Lists {
@@ -196,8 +201,8 @@ impl Collisions {
         };
         for (i, sp) in spheres.iter().enumerate() {
             let c = centres[i];
+            let owner = if sp.web { &web_owner } else { &owner };
             for v in 0..n {
-                let owner = if sp.web { &web_owner } else { &owner };
                 if owner[v].is_some_and(|(d, _)| d == sp.digit)
                     && (rest[v] - c).length() < 2.2 * sp.radius
                 {
@@ -301,6 +306,7 @@ impl Collisions {
             settings,
             spheres,
             digit_range,
+            web_from,
             centres,
             sphere_vertices,
             planes,

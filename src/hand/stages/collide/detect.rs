@@ -53,7 +53,8 @@ impl Collisions {
         }
         // Bounding sphere of each digit's spheres (its web spheres too).
         let mut bounds = [(Vec3::ZERO, 0.0f32); 5];
-        for (k, &(lo, hi)) in self.digit_range.iter().enumerate() {
+        for (k, &(_, hi)) in self.digit_range.iter().enumerate() {
+            let lo = self.web_from[k];
             if lo == hi {
                 continue;
             }
@@ -86,12 +87,13 @@ impl Collisions {
                 // spheres only report them.
                 let spheres_push = !skin::judged(a, b);
                 // The web spheres only between neighbouring fingers.
-                let webs = a > 0 && b - a == 1;
-                for i in self.digit_range[a].0..self.digit_range[a].1 {
-                    for j in self.digit_range[b].0..self.digit_range[b].1 {
-                        if !webs && (self.spheres[i].web || self.spheres[j].web) {
-                            continue;
-                        }
+                let (ra, rb) = if a > 0 && b - a == 1 {
+                    (self.web_from[a], self.web_from[b])
+                } else {
+                    (self.digit_range[a].0, self.digit_range[b].0)
+                };
+                for i in ra..self.digit_range[a].1 {
+                    for j in rb..self.digit_range[b].1 {
                         let (ci, cj) = (self.centres[i], self.centres[j]);
                         let (ri, rj) = (self.spheres[i].radius, self.spheres[j].radius);
                         let d = cj - ci;
@@ -134,9 +136,6 @@ impl Collisions {
             }
             let pa = Part::Digit(Digit::ALL[a]);
             for i in self.digit_range[a].0..self.digit_range[a].1 {
-                if self.spheres[i].web {
-                    continue;
-                }
                 let (c, r) = (self.centres[i], self.spheres[i].radius);
                 for k in 0..self.planes.len() {
                     let (s, n) = (self.plane_points[k], self.plane_normals[k]);
@@ -189,10 +188,8 @@ impl Collisions {
         for oi in 0..self.objects.len() {
             let obj = self.objects[oi];
             let po = Part::Object(obj.id);
-            for i in 0..self.spheres.len() {
-                if self.spheres[i].web {
-                    continue;
-                }
+            let chains = self.digit_range;
+            for i in chains.iter().flat_map(|&(lo, hi)| lo..hi) {
                 let (c, r) = (self.centres[i], self.spheres[i].radius);
                 let (dist, n) = obj.shape.distance(c);
                 if dist < r {

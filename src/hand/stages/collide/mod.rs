@@ -111,8 +111,11 @@ pub const MAX_CONTACTS: usize = 4096;
 pub struct Collisions {
     settings: Settings,
     spheres: Vec<SphereSpec>,
-    /// Spheres of digit `k` are `digit_range[k].0 .. digit_range[k].1`.
+    /// The chain of digit `k` is `digit_range[k].0 .. digit_range[k].1`;
+    /// its web spheres come just before it, from `web_from[k]` (sorted by
+    /// `t`, so the digit's spheres are `web_from[k] .. digit_range[k].1`).
     digit_range: [(usize, usize); 5],
+    web_from: [usize; 5],
     centres: Vec<Vec3>,
     sphere_vertices: Lists,
     planes: Vec<PlaneSpec>,
@@ -149,11 +152,20 @@ impl Collisions {
         &self.spheres
     }
 
-    /// The indices of a digit's spheres, base to tip.
+    /// The indices of a digit's chain of spheres, base to tip (its web
+    /// spheres, which only a neighbouring finger's spheres meet, are
+    /// [`Collisions::web_spheres`]).
     #[must_use]
     pub fn digit_spheres(&self, d: Digit) -> std::ops::Range<usize> {
         let (lo, hi) = self.digit_range[d.index()];
         lo..hi
+    }
+
+    /// The indices of a finger's web spheres, from its MCP to where its
+    /// chain starts (none for the thumb).
+    #[must_use]
+    pub fn web_spheres(&self, d: Digit) -> std::ops::Range<usize> {
+        self.web_from[d.index()]..self.digit_range[d.index()].0
     }
 
     /// Where sphere `i` is on the given sweeps (not necessarily the ones of

@@ -23,10 +23,10 @@ impl Collisions {
     pub fn depth_between(&self, a: Digit, others: &[Digit], sweeps: &[Sweep; 5]) -> f32 {
         let ns = self.spheres.len();
         let mut deepest = f32::NEG_INFINITY;
-        for i in self.digit_spheres(a).filter(|&i| !self.spheres[i].web) {
+        for i in self.digit_spheres(a) {
             let ci = self.centre_on(i, sweeps);
             for &b in others {
-                for j in self.digit_spheres(b).filter(|&j| !self.spheres[j].web) {
+                for j in self.digit_spheres(b) {
                     let cj = self.centre_on(j, sweeps);
                     let d = self.spheres[i].radius + self.spheres[j].radius
                         - self.allow_ss[i * ns + j]
@@ -46,7 +46,7 @@ impl Collisions {
     pub fn depth_in_rest_palm(&self, a: Digit, sweeps: &[Sweep; 5]) -> f32 {
         let np = self.planes.len();
         let mut deepest = f32::NEG_INFINITY;
-        for i in self.digit_spheres(a).filter(|&i| !self.spheres[i].web) {
+        for i in self.digit_spheres(a) {
             let (c, r) = (self.centre_on(i, sweeps), self.spheres[i].radius);
             for (k, &(s, n)) in self.rest_planes.iter().enumerate() {
                 let h = (c - s).dot(n);
@@ -70,7 +70,7 @@ impl Collisions {
         let mut deepest = f32::NEG_INFINITY;
         for i in self
             .digit_spheres(a)
-            .filter(|&i| self.spheres[i].t >= from_t && !self.spheres[i].web)
+            .filter(|&i| self.spheres[i].t >= from_t)
         {
             let (c, r) = (self.centre_on(i, sweeps), self.spheres[i].radius);
             for k in 0..np {
