@@ -126,12 +126,42 @@ fn sketched_lines_round_trip() {
     assert!(other.palm_lines().is_empty());
 }
 
+/// The pose the version-1 string was written at: the default hand's
+/// `victory` as it was fitted then (fitted presets move a little whenever
+/// the skin they are fitted to does; a shared string must not).
+const V1_POSE: [f32; 24] = [
+    -0.216_919_5,
+    0.732_590_8,
+    0.454_361,
+    0.298_133_85,
+    0.000_170_469,
+    0.219_412_7,
+    0.0,
+    0.209_439_5,
+    0.000_127_852,
+    0.0,
+    0.0,
+    -0.174_724_8,
+    0.000_127_852,
+    0.0,
+    0.174_532_95,
+    1.511_340_1,
+    0.0,
+    1.679_053_7,
+    1.007_56,
+    0.313_988_75,
+    1.393_961_9,
+    0.0,
+    1.471_745,
+    0.929_563_64,
+];
+
 /// A string written by version 1 of the format: later versions must keep
 /// reading it to the same state.
 #[test]
 fn a_version_1_string_keeps_decoding() {
     let mut h = Hand::default_hand(Side::Right, 2000).unwrap();
-    h.set_preset("victory").unwrap();
+    h.set_angles(&V1_POSE).unwrap();
     h.add_palm_line(&[0.2, 0.2, 0.5, 0.6, 0.7, 0.7], 0.004, 0.002)
         .unwrap();
     let frozen = V1;

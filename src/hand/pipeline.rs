@@ -166,10 +166,17 @@ impl Pipeline {
     /// Binds `mesh` to the rig's sweeps (at rest, in `rest`) and builds
     /// every stage. Refuses meshes that are not hands.
     pub fn new(mesh: &Mesh, rig: &Rig, rest: &Posed) -> Result<Pipeline, HandError> {
-        let bindings = binding::bind(&mesh.positions, &rest.sweeps);
+        let mut bindings = binding::bind(&mesh.positions, &rest.sweeps);
         check_is_hand(mesh, &bindings, &rest.sweeps)?;
         let n = mesh.positions.len();
         let weld = WeldMap::new(&mesh.positions);
+        binding::smooth_thumb_weights(
+            &mut bindings,
+            &mesh.positions,
+            &mesh.indices,
+            &weld.canonical,
+            &rest.sweeps,
+        );
         let mut rest_normals = vec![0.0; 3 * n];
         compute_normals(
             &mesh.positions,

@@ -31,6 +31,21 @@
 //! to 0 across the margin, so weights are continuous over the mesh, and every
 //! vertex has at least one sweep of weight 1. Weights are normalised to a
 //! convex combination.
+//!
+//! **The thumb's weights over the palm are smoothed over the skin**
+//! ([`smooth_thumb_weights`], not in the paper). The thumb turns about its
+//! CMC joint further than any other bone turns against its neighbour, and
+//! the thenar skin between its metacarpal and the index's is about as far
+//! from both: the distance margin ramps its weight from 1 to ½ over a
+//! single edge of a coarse mesh. A blend of points folds where the weight's
+//! gradient times the two sweeps' displacement apart passes 1, and there
+//! the thenar pleated over itself as the thumb opposed (the WebXR hand at
+//! `pinch`: 18 intersecting pairs from the sweeps alone, where its
+//! artist-painted weights, nearly all on the thumb's metacarpal, have
+//! none). Diffusing the weights of that palm skin over about
+//! [`THUMB_SMOOTH`] of the mesh bounds the gradient whatever the
+//! resolution; every binding still gives its vertex back at rest, so the
+//! rest pose is unchanged.
 
 use glam::{Mat3, Quat, Vec3, Vec3A};
 
@@ -56,6 +71,18 @@ pub const OWN_FROM: f32 = 0.6;
 
 /// Weights below this are dropped (and the rest renormalised).
 const MIN_WEIGHT: f32 = 1e-3;
+
+/// How far over the skin (about one standard deviation, metres) the
+/// thumb's palm weights are diffused ([`smooth_thumb_weights`]). Measured
+/// at 8, 10, 13 and 16 mm (intersecting pairs over eight poses, every
+/// feature on): default hand 246 / 232 / 226 / 234 (373 unsmoothed), WebXR
+/// 26 / 24 / 21 / 22 (22), an 8k-vertex third hand 369 / 371 / 373 / 369
+/// (341), an 810-vertex one 43 at each (71).
+pub const THUMB_SMOOTH: f32 = 0.013;
+
+/// The most diffusion steps [`smooth_thumb_weights`] takes (a mesh finer
+/// than about 1.3 mm an edge is smoothed over less than [`THUMB_SMOOTH`]).
+const MAX_SMOOTH_STEPS: usize = 200;
 
 /// Relative twist between two sweeps' frames (radians) that blending leaves
 /// as it is (see [`reconstruct`]).
@@ -345,17 +372,170 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         }
         out.primary.push(Digit::ALL[primary]);
         out.offsets.push(out.items.len() as u32);
-        // A digit's skin follows its twist fully from its MCP on, not at
-        // all over the palm: from halfway up the metacarpal, more and more.
-        let p = &profiles[primary];
-        let half = 0.5 * (p.t_cmc + p.t_mcp);
-        let follow = ((t(primary) - half) / (p.t_mcp - half).max(1e-6)).clamp(0.0, 1.0);
+        let follow = twist_follow(&sweeps[primary], t(primary));
         if w.iter().filter(|&&x| x > 0.0).count() > 1 && follow > 0.0 {
             out.twist_follow
                 .push((out.primary.len() as u32 - 1, follow));
         }
     }
     out
+}
+
+/// How fully skin bound to `sweep` at `t` follows its twist: fully from
+/// the MCP on, not at all over the palm; from halfway up the metacarpal,
+/// more and more.
+fn twist_follow(sweep: &Sweep, t: f32) -> f32 {
+    let (t_cmc, t_mcp) = (sweep.joint_param(0), sweep.joint_param(1));
+    let half = 0.5 * (t_cmc + t_mcp);
+    ((t - half) / (t_mcp - half).max(1e-6)).clamp(0.0, 1.0)
+}
+
+/// Diffuses the thumb's blending weights over the palm skin (see the
+/// module docs): the skin short of every digit's MCP that the thumb's
+/// sweep reaches, short of the thumb's own MCP, and the ring around it.
+/// Takes `2 (THUMB_SMOOTH / mean edge)²` Jacobi steps of
+/// `w ← ½ w + ½ mean(neighbours' w)` over the mesh's welded edges
+/// (`canon`: each vertex's welded representative), the skin around held as
+/// it is; the weights are then pruned and normalised as [`bind`] does, and
+/// a sweep newly reached is bound as [`bind`] binds. Rest is unchanged.
+pub fn smooth_thumb_weights(
+    bindings: &mut Bindings,
+    positions: &[Vec3],
+    indices: &[u32],
+    canon: &[u32],
+    sweeps: &[Sweep; 5],
+) {
+    let n = positions.len();
+    if n == 0 || canon.len() != n {
+        return;
+    }
+    let thumb = Digit::Thumb.index();
+    let mut w = vec![[0.0f32; 5]; n];
+    for (v, wv) in w.iter_mut().enumerate() {
+        for b in bindings.of(v) {
+            wv[b.sweep as usize] = b.weight;
+        }
+    }
+    // Welded neighbours, and the mean welded edge.
+    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+    let (mut length, mut count) = (0.0f64, 0usize);
+    for tri in indices.chunks_exact(3) {
+        for k in 0..3 {
+            let (a, c) = (canon[tri[k] as usize], canon[tri[(k + 1) % 3] as usize]);
+            if a != c && !adj[a as usize].contains(&c) {
+                adj[a as usize].push(c);
+                adj[c as usize].push(a);
+                length += f64::from((positions[a as usize] - positions[c as usize]).length());
+                count += 1;
+            }
+        }
+    }
+    if count == 0 {
+        return;
+    }
+    let edge = (length / count as f64) as f32;
+    let steps = ((2.0 * (THUMB_SMOOTH / edge.max(1e-6)).powi(2)).round() as usize)
+        .clamp(1, MAX_SMOOTH_STEPS);
+    let t_thumb_mcp = sweeps[thumb].joint_param(1);
+    let palm_skin = |v: usize| {
+        let d = bindings.primary[v].index();
+        bindings
+            .to(v, d)
+            .is_some_and(|b| b.t() < sweeps[d].joint_param(1))
+    };
+    let zone: Vec<u32> = (0..n)
+        .filter(|&v| {
+            let reached = w[v][thumb] > 0.0 || adj[v].iter().any(|&u| w[u as usize][thumb] > 0.0);
+            let short = bindings.to(v, thumb).is_none_or(|b| b.t() < t_thumb_mcp);
+            canon[v] as usize == v && !adj[v].is_empty() && palm_skin(v) && reached && short
+        })
+        .map(|v| v as u32)
+        .collect();
+    if zone.is_empty() {
+        return;
+    }
+    let mut prev = w.clone();
+    for _ in 0..steps {
+        for &v in &zone {
+            prev[v as usize] = w[v as usize];
+        }
+        for &v in &zone {
+            let v = v as usize;
+            let mut mean = [0.0f32; 5];
+            for &u in &adj[v] {
+                for (m, x) in mean.iter_mut().zip(prev[u as usize]) {
+                    *m += x;
+                }
+            }
+            let k = 0.5 / adj[v].len() as f32;
+            for (x, m) in w[v].iter_mut().zip(mean) {
+                *x = 0.5 * *x + k * m;
+            }
+        }
+    }
+    let mut in_zone = vec![false; n];
+    for &v in &zone {
+        in_zone[v as usize] = true;
+    }
+    // Rebuilt vertex by vertex; welded copies take their representative's.
+    let (old_items, old_offsets) = (
+        std::mem::take(&mut bindings.items),
+        std::mem::take(&mut bindings.offsets),
+    );
+    bindings.offsets.reserve(n + 1);
+    bindings.offsets.push(0);
+    let mut follow = Vec::new();
+    for v in 0..n {
+        let mine = &old_items[old_offsets[v] as usize..old_offsets[v + 1] as usize];
+        let c = canon[v] as usize;
+        if !in_zone[c] {
+            bindings.items.extend_from_slice(mine);
+        } else {
+            let mut wv = w[c];
+            let sum: f32 = wv.iter().sum();
+            for x in &mut wv {
+                *x /= sum;
+                if *x < MIN_WEIGHT {
+                    *x = 0.0;
+                }
+            }
+            let sum: f32 = wv.iter().sum();
+            let mut primary = 0;
+            for (k, &x) in wv.iter().enumerate() {
+                if x > 0.0 {
+                    let (at, local) = match mine.iter().find(|b| b.sweep as usize == k) {
+                        Some(b) => (b.at, b.local),
+                        None => {
+                            let cand = bind_one(&sweeps[k].table, positions[v]);
+                            (cand.at, cand.local)
+                        }
+                    };
+                    bindings.items.push(Binding {
+                        sweep: k as u8,
+                        at,
+                        local,
+                        weight: x / sum,
+                    });
+                }
+                if x > wv[primary] {
+                    primary = k;
+                }
+            }
+            bindings.primary[v] = Digit::ALL[primary];
+        }
+        bindings.offsets.push(bindings.items.len() as u32);
+        let items = bindings.of(v);
+        let p = bindings.primary[v].index();
+        if items.len() > 1 {
+            if let Some(b) = items.iter().find(|b| b.sweep as usize == p) {
+                let f = twist_follow(&sweeps[p], b.t());
+                if f > 0.0 {
+                    follow.push((v as u32, f));
+                }
+            }
+        }
+    }
+    bindings.twist_follow = follow;
 }
 
 /// How far a neighbour's point turns for a relative twist `phi` (radians,
