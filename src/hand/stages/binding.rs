@@ -42,10 +42,12 @@
 //! the thenar pleated over itself as the thumb opposed (the WebXR hand at
 //! `pinch`: 18 intersecting pairs from the sweeps alone, where its
 //! artist-painted weights, nearly all on the thumb's metacarpal, have
-//! none). Diffusing the weights of that palm skin over about
-//! [`THUMB_SMOOTH`] of the mesh bounds the gradient whatever the
-//! resolution; every binding still gives its vertex back at rest, so the
-//! rest pose is unchanged.
+//! none). The same ramp runs up the web side of the thumb's first
+//! phalanx, which blends the index's sweep too up to [`OWN_FROM`], and
+//! folded it over itself at the fist. Diffusing the weights of that skin
+//! (the palm and the thumb short of [`OWN_FROM`]) over about [`THUMB_SMOOTH`] of the mesh bounds
+//! the gradient whatever the resolution; every binding still gives its
+//! vertex back at rest, so the rest pose is unchanged.
 
 use glam::{Mat3, Quat, Vec3, Vec3A};
 
@@ -74,10 +76,12 @@ const MIN_WEIGHT: f32 = 1e-3;
 
 /// How far over the skin (about one standard deviation, metres) the
 /// thumb's palm weights are diffused ([`smooth_thumb_weights`]). Measured
-/// at 8, 10, 13 and 16 mm (intersecting pairs over eight poses, every
-/// feature on): default hand 246 / 232 / 226 / 234 (373 unsmoothed), WebXR
-/// 26 / 24 / 21 / 22 (22), an 8k-vertex third hand 369 / 371 / 373 / 369
-/// (341), an 810-vertex one 43 at each (71).
+/// at 10, 13 and 16 mm (intersecting pairs over eight poses, every feature
+/// on): default hand 130 / 112 / 112 (373 unsmoothed), WebXR 24 / 21 / 22
+/// (22). With the palm alone smoothed (the thumb's first phalanx held),
+/// at 8, 10, 13 and 16 mm: default 246 / 232 / 226 / 234, WebXR
+/// 26 / 24 / 21 / 22, an 8k-vertex third hand 369 / 371 / 373 / 369 (341),
+/// an 810-vertex one 43 at each (71).
 pub const THUMB_SMOOTH: f32 = 0.013;
 
 /// The most diffusion steps [`smooth_thumb_weights`] takes (a mesh finer
@@ -391,8 +395,9 @@ fn twist_follow(sweep: &Sweep, t: f32) -> f32 {
 }
 
 /// Diffuses the thumb's blending weights over the palm skin (see the
-/// module docs): the skin short of every digit's MCP that the thumb's
-/// sweep reaches, short of the thumb's own MCP, and the ring around it.
+/// module docs): the skin short of every finger's MCP and of
+/// [`OWN_FROM`] of the thumb's first phalanx that the thumb's sweep
+/// reaches (or a neighbour of it does).
 /// Takes `2 (THUMB_SMOOTH / mean edge)²` Jacobi steps of
 /// `w ← ½ w + ½ mean(neighbours' w)` over the mesh's welded edges
 /// (`canon`: each vertex's welded representative), the skin around held as
@@ -436,17 +441,24 @@ pub fn smooth_thumb_weights(
     let edge = (length / count as f64) as f32;
     let steps = ((2.0 * (THUMB_SMOOTH / edge.max(1e-6)).powi(2)).round() as usize)
         .clamp(1, MAX_SMOOTH_STEPS);
-    let t_thumb_mcp = sweeps[thumb].joint_param(1);
+    // The palm short of every finger's MCP, and the thumb's skin short of
+    // where it follows its own sweep alone (`OWN_FROM` of its first
+    // phalanx): the web side of that phalanx blends the index's sweep too.
+    let (t_mcp, t_ip) = (sweeps[thumb].joint_param(1), sweeps[thumb].joint_param(2));
+    let t_thumb_own = t_mcp + OWN_FROM * (t_ip - t_mcp);
     let palm_skin = |v: usize| {
         let d = bindings.primary[v].index();
-        bindings
-            .to(v, d)
-            .is_some_and(|b| b.t() < sweeps[d].joint_param(1))
+        let limit = if d == thumb {
+            t_thumb_own
+        } else {
+            sweeps[d].joint_param(1)
+        };
+        bindings.to(v, d).is_some_and(|b| b.t() < limit)
     };
     let zone: Vec<u32> = (0..n)
         .filter(|&v| {
             let reached = w[v][thumb] > 0.0 || adj[v].iter().any(|&u| w[u as usize][thumb] > 0.0);
-            let short = bindings.to(v, thumb).is_none_or(|b| b.t() < t_thumb_mcp);
+            let short = bindings.to(v, thumb).is_none_or(|b| b.t() < t_thumb_own);
             canon[v] as usize == v && !adj[v].is_empty() && palm_skin(v) && reached && short
         })
         .map(|v| v as u32)
