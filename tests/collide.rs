@@ -62,15 +62,15 @@ fn touching(h: &Hand, a: Part, b: Part) -> bool {
 /// with a little room, which a change may lower but not exceed. The method
 /// does not reach zero everywhere, and the note says where.
 const RATCHET_INTERSECTING_PAIRS: [((&str, &str), usize); 10] = [
-    (("default", "fist"), 104),   // measured 98
-    (("default", "pinch"), 131),  // measured 125 (the pads now meet)
-    (("default", "ok"), 117),     // measured 111 (the pads now meet)
-    (("default", "victory"), 73), // measured 67
-    (("default", "ball"), 71),    // measured 65
-    (("webxr", "fist"), 22),      // measured 19
-    (("webxr", "pinch"), 7),      // measured 4
-    (("webxr", "ok"), 5),         // measured 2 (the pads now meet)
-    (("webxr", "victory"), 15),   // measured 12
+    (("default", "fist"), 16),    // measured 12
+    (("default", "pinch"), 34),   // measured 28
+    (("default", "ok"), 4),       // measured 1
+    (("default", "victory"), 56), // measured 49
+    (("default", "ball"), 3),     // measured 0
+    (("webxr", "fist"), 9),       // measured 6
+    (("webxr", "pinch"), 2),      // measured 0
+    (("webxr", "ok"), 2),         // measured 0
+    (("webxr", "victory"), 5),    // measured 3
     (("webxr", "ball"), 1),       // measured 0
 ];
 
