@@ -101,10 +101,10 @@ test('fromObj, fromStl (binary and ASCII) and an unskinned fromGlb find the same
   const ref = Hand.fromMesh(w.positions, w.indices);
   const want = ref.jointPositions().slice();
   ref.free();
-  const same = (hand, what, within = 1e-4) => {
+  const same = (hand, what) => {
     const got = hand.jointPositions();
     const worst = got.reduce((m, x, i) => Math.max(m, Math.abs(x - want[i])), 0);
-    assert.ok(worst < within, `${what}: ${worst} m from fromMesh's joints`);
+    assert.ok(worst < 1e-4, `${what}: ${worst} m from fromMesh's joints`);
     hand.free();
   };
   same(Hand.fromObj(objText(w.positions, w.indices)), 'fromObj');
@@ -121,11 +121,10 @@ test('fromObj, fromStl (binary and ASCII) and an unskinned fromGlb find the same
   assertNear(fitted, w.joints, w.names, 'fitSkeleton');
   own.free();
   // The rigged file's own rest mesh, not `positions()` at rest: the two
-  // differ by the rest pose's rounding (3.5e-8 m), and the fit is not
-  // continuous in the mesh (a ring of its digit traces can change its
-  // radius by 1 % for such a change): the thumb's joints move 1.25 mm.
-  // Measured, not fixed (issue 18); held to 2 mm so that a worse jump fails.
-  same(fitted, 'fitSkeleton', 0.002);
+  // differ by the rest pose's rounding (3.5e-8 m), which must not move the
+  // fitted joints (it moved the thumb's by 1.25 mm while a ring's level was
+  // compared with its bound exactly).
+  same(fitted, 'fitSkeleton');
 });
 
 test('what is not one hand, or not a mesh, throws saying why', () => {

@@ -465,16 +465,23 @@ fn trace(s: &Surface, tip: u32, dist: Vec<f32>, reach: f32) -> DigitTrace {
     let step = STEP * reach;
     let count = (1.2 / STEP) as usize;
     let rings = s.rings(&dist, (step, step, count));
+    // Ring `k` lies at `(k + 1) STEP` of the reach; the bounds below are
+    // taken half a step off those levels, so that rounding never decides
+    // whether a ring is in (it did: the fitted joints jumped by a
+    // millimetre for a change of the mesh of 3.5e-8 m).
+    let half = 0.5 * STEP * reach;
     let mut thick: Vec<f32> = rings
         .iter()
-        .filter(|r| r.level >= 0.1 * reach && r.level <= 0.3 * reach && r.length > 0.0)
+        .filter(|r| {
+            r.level >= 0.1 * reach - half && r.level <= 0.3 * reach + half && r.length > 0.0
+        })
         .map(|r| r.radius)
         .collect();
     thick.sort_by(f32::total_cmp);
     let radius = thick.get(thick.len() / 2).copied().unwrap_or(0.0);
     let base = rings
         .iter()
-        .position(|r| r.level > 0.2 * reach && r.radius > WIDER * radius)
+        .position(|r| r.level > 0.2 * reach + half && r.radius > WIDER * radius)
         .unwrap_or(rings.len() - 1);
     DigitTrace {
         tip,
