@@ -4,13 +4,16 @@
 //! Run: `cargo run --release --example relax_timing`.
 #[path = "../tests/common/hands.rs"]
 mod hands;
+use sweephand::geom::weld::WeldedMesh;
 use sweephand::hand::pipeline::Options;
 use sweephand::hand::stages::relax::Relax;
 fn main() {
     for name in ["default", "webxr"] {
         let mut h = hands::load(name);
         let canon = sweephand::geom::weld::canonical(&h.rest_mesh().positions);
-        let mut relax = Relax::new(&h.rest_mesh().positions, h.indices(), &canon, h.bindings());
+        let rest = &h.rest_mesh().positions;
+        let welded = WeldedMesh::new(rest, h.indices(), &canon);
+        let mut relax = Relax::new(rest, welded, &canon, h.bindings());
         h.set_preset("rest").unwrap();
         h.update();
         relax.bind(h.posed());

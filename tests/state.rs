@@ -126,9 +126,11 @@ fn sketched_lines_round_trip() {
     assert!(other.palm_lines().is_empty());
 }
 
-/// The pose the version-1 string was written at: the default hand's
-/// `victory` as it was fitted then (fitted presets move a little whenever
-/// the skin they are fitted to does; a shared string must not).
+/// The angles the version-1 string holds (decoded from it when the test
+/// stopped using the preset; within half a quantisation step of the
+/// default hand's `victory` as it was fitted when the string was written).
+/// Fitted presets move a little whenever the skin they are fitted to does;
+/// a shared string must not.
 const V1_POSE: [f32; 24] = [
     -0.216_919_5,
     0.732_590_8,

@@ -61,6 +61,75 @@ impl WeldMap {
     }
 }
 
+/// A mesh's triangles over its welded vertices, and each welded vertex's
+/// neighbours: what smoothing over the skin reads (crumples' smoothing,
+/// blend-weight diffusion), built once per mesh.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WeldedMesh {
+    /// Triangles over welded representatives; degenerate ones dropped and a
+    /// face given twice counted once.
+    pub tris: Vec<[u32; 3]>,
+    /// Where each vertex's welded neighbours start in [`WeldedMesh::nbr`]:
+    /// `nbr[nbr_start[v]..nbr_start[v + 1]]` (none for a vertex that is
+    /// not its own representative).
+    pub nbr_start: Vec<u32>,
+    /// The welded neighbours, vertex after vertex.
+    pub nbr: Vec<u32>,
+    /// The mean length of the welded edges (metres), `None` with no edge.
+    pub mean_edge: Option<f32>,
+}
+
+impl WeldedMesh {
+    /// Welds `indices` through `canon` ([`canonical`]) over `positions`.
+    #[must_use]
+    pub fn new(positions: &[Vec3], indices: &[u32], canon: &[u32]) -> WeldedMesh {
+        let n = positions.len();
+        let mut seen = std::collections::HashSet::new();
+        let tris: Vec<[u32; 3]> = indices
+            .chunks_exact(3)
+            .map(|t| [t[0], t[1], t[2]].map(|v| canon[v as usize]))
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .filter(|t| {
+                let mut key = *t;
+                key.sort_unstable();
+                seen.insert(key)
+            })
+            .collect();
+        let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+        let (mut length, mut count) = (0.0f64, 0usize);
+        for t in &tris {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                if !adj[a as usize].contains(&b) {
+                    adj[a as usize].push(b);
+                    adj[b as usize].push(a);
+                    length += f64::from((positions[a as usize] - positions[b as usize]).length());
+                    count += 1;
+                }
+            }
+        }
+        let mut nbr_start = Vec::with_capacity(n + 1);
+        let mut nbr = Vec::new();
+        nbr_start.push(0);
+        for list in &adj {
+            nbr.extend_from_slice(list);
+            nbr_start.push(nbr.len() as u32);
+        }
+        WeldedMesh {
+            tris,
+            nbr_start,
+            nbr,
+            mean_edge: (count > 0).then(|| (length / count as f64) as f32),
+        }
+    }
+
+    /// The welded neighbours of vertex `v`.
+    #[must_use]
+    pub fn neighbours(&self, v: usize) -> &[u32] {
+        &self.nbr[self.nbr_start[v] as usize..self.nbr_start[v + 1] as usize]
+    }
+}
+
 /// The open boundary of a set of triangles, as loops of directed edges
 /// (edges compared through the weld map `canon`, from [`canonical`]).
 #[must_use]

@@ -11,6 +11,7 @@
 
 use glam::{Quat, Vec3, Vec3A};
 
+use crate::geom::weld::WeldedMesh;
 use crate::geom::Frame;
 use crate::hand::baseline::skinning::{Method, Skinning};
 use crate::hand::error::HandError;
@@ -170,10 +171,11 @@ impl Pipeline {
         check_is_hand(mesh, &bindings, &rest.sweeps)?;
         let n = mesh.positions.len();
         let weld = WeldMap::new(&mesh.positions);
+        let welded = WeldedMesh::new(&mesh.positions, &mesh.indices, &weld.canonical);
         binding::smooth_thumb_weights(
             &mut bindings,
             &mesh.positions,
-            &mesh.indices,
+            &welded,
             &weld.canonical,
             &rest.sweeps,
         );
@@ -203,7 +205,7 @@ impl Pipeline {
             palm.vertex_indices(),
         );
         let flesh = Flesh::new(&mesh.positions, &mesh.indices, &rest.sweeps, &bindings);
-        let mut relax = Relax::new(&mesh.positions, &mesh.indices, &weld.canonical, &bindings);
+        let mut relax = Relax::new(&mesh.positions, welded, &weld.canonical, &bindings);
         relax.bind(rest);
         let skinning = Skinning::new(mesh.skin.as_ref(), &bindings, &rest.sweeps, rig, n);
         Ok(Pipeline {

@@ -40,7 +40,7 @@
 //! single edge of a coarse mesh. A blend of points folds where the weight's
 //! gradient times the two sweeps' displacement apart passes 1, and there
 //! the thenar pleated over itself as the thumb opposed (the WebXR hand at
-//! `pinch`: 18 intersecting pairs from the sweeps alone, where its
+//! `pinch`, unsmoothed: 18 intersecting pairs from the sweeps alone, where its
 //! artist-painted weights, nearly all on the thumb's metacarpal, have
 //! none). The same ramp runs up the web side of the thumb's first
 //! phalanx, which blends the index's sweep too up to [`OWN_FROM`], and
@@ -51,6 +51,7 @@
 
 use glam::{Mat3, Quat, Vec3, Vec3A};
 
+use crate::geom::weld::WeldedMesh;
 use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::sweep::{Sweep, SweepPoint, SweepTable, SAMPLES};
@@ -319,7 +320,7 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         profiles[k] = Profile {
             t_cmc: s.joint_param(0),
             t_mcp,
-            t_own: t_mcp + OWN_FROM * (t_next - t_mcp),
+            t_own: t_own(s),
             t_full: t_mcp + WEB_TO * (t_next - t_mcp),
             // The web between thumb and index is palm skin: it blends as
             // widely at the thumb's MCP as the palm does.
@@ -352,6 +353,23 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
             // A zero margin makes the closest sweep the only one (0 / 0 → 1).
             w[k] = falloff((c[k].dist - dmin) / profiles[k].margin(t(k)).min(cap));
         }
+        let primary = out.push_vertex(w, |k| (c[k].at, c[k].local));
+        out.primary.push(primary);
+    }
+    out.twist_follow = twist_follow_list(&out, sweeps);
+    out
+}
+
+impl Bindings {
+    /// Appends a vertex's bindings from its raw weights `w` (normalised,
+    /// those under [`MIN_WEIGHT`] dropped, normalised again), `at(k)` giving
+    /// its `(at, local)` on sweep `k`. Returns the digit of its largest
+    /// weight.
+    fn push_vertex(
+        &mut self,
+        mut w: [f32; 5],
+        mut at: impl FnMut(usize) -> (SweepPoint, Vec3),
+    ) -> Digit {
         let sum: f32 = w.iter().sum();
         for x in &mut w {
             *x /= sum;
@@ -363,10 +381,11 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
         let mut primary = 0;
         for k in 0..5 {
             if w[k] > 0.0 {
-                out.items.push(Binding {
+                let (at, local) = at(k);
+                self.items.push(Binding {
                     sweep: k as u8,
-                    at: c[k].at,
-                    local: c[k].local,
+                    at,
+                    local,
                     weight: w[k] / sum,
                 });
             }
@@ -374,15 +393,30 @@ pub fn bind(positions: &[Vec3], sweeps: &[Sweep; 5]) -> Bindings {
                 primary = k;
             }
         }
-        out.primary.push(Digit::ALL[primary]);
-        out.offsets.push(out.items.len() as u32);
-        let follow = twist_follow(&sweeps[primary], t(primary));
-        if w.iter().filter(|&&x| x > 0.0).count() > 1 && follow > 0.0 {
-            out.twist_follow
-                .push((out.primary.len() as u32 - 1, follow));
-        }
+        self.offsets.push(self.items.len() as u32);
+        Digit::ALL[primary]
     }
-    out
+}
+
+/// Where along its first phalanx a digit's skin starts following its own
+/// sweep alone ([`OWN_FROM`] of it).
+fn t_own(sweep: &Sweep) -> f32 {
+    let (t_mcp, t_next) = (sweep.joint_param(1), sweep.joint_param(2));
+    t_mcp + OWN_FROM * (t_next - t_mcp)
+}
+
+/// The blended vertices whose skin follows its primary digit's twist, and
+/// how fully (see [`twist_follow`]).
+fn twist_follow_list(b: &Bindings, sweeps: &[Sweep; 5]) -> Vec<(u32, f32)> {
+    (0..b.primary.len())
+        .filter_map(|v| {
+            let items = b.of(v);
+            let p = b.primary[v].index();
+            let own = items.iter().find(|x| x.sweep as usize == p)?;
+            let f = twist_follow(&sweeps[p], own.t());
+            (items.len() > 1 && f > 0.0).then_some((v as u32, f))
+        })
+        .collect()
 }
 
 /// How fully skin bound to `sweep` at `t` follows its twist: fully from
@@ -400,20 +434,20 @@ fn twist_follow(sweep: &Sweep, t: f32) -> f32 {
 /// reaches (or a neighbour of it does).
 /// Takes `2 (THUMB_SMOOTH / mean edge)²` Jacobi steps of
 /// `w ← ½ w + ½ mean(neighbours' w)` over the mesh's welded edges
-/// (`canon`: each vertex's welded representative), the skin around held as
+/// (`welded`; `canon`: each vertex's welded representative), the skin around held as
 /// it is; the weights are then pruned and normalised as [`bind`] does, and
 /// a sweep newly reached is bound as [`bind`] binds. Rest is unchanged.
 pub fn smooth_thumb_weights(
     bindings: &mut Bindings,
     positions: &[Vec3],
-    indices: &[u32],
+    welded: &WeldedMesh,
     canon: &[u32],
     sweeps: &[Sweep; 5],
 ) {
     let n = positions.len();
-    if n == 0 || canon.len() != n {
+    let Some(edge) = welded.mean_edge else {
         return;
-    }
+    };
     let thumb = Digit::Thumb.index();
     let mut w = vec![[0.0f32; 5]; n];
     for (v, wv) in w.iter_mut().enumerate() {
@@ -421,31 +455,12 @@ pub fn smooth_thumb_weights(
             wv[b.sweep as usize] = b.weight;
         }
     }
-    // Welded neighbours, and the mean welded edge.
-    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
-    let (mut length, mut count) = (0.0f64, 0usize);
-    for tri in indices.chunks_exact(3) {
-        for k in 0..3 {
-            let (a, c) = (canon[tri[k] as usize], canon[tri[(k + 1) % 3] as usize]);
-            if a != c && !adj[a as usize].contains(&c) {
-                adj[a as usize].push(c);
-                adj[c as usize].push(a);
-                length += f64::from((positions[a as usize] - positions[c as usize]).length());
-                count += 1;
-            }
-        }
-    }
-    if count == 0 {
-        return;
-    }
-    let edge = (length / count as f64) as f32;
     let steps = ((2.0 * (THUMB_SMOOTH / edge.max(1e-6)).powi(2)).round() as usize)
         .clamp(1, MAX_SMOOTH_STEPS);
     // The palm short of every finger's MCP, and the thumb's skin short of
-    // where it follows its own sweep alone (`OWN_FROM` of its first
-    // phalanx): the web side of that phalanx blends the index's sweep too.
-    let (t_mcp, t_ip) = (sweeps[thumb].joint_param(1), sweeps[thumb].joint_param(2));
-    let t_thumb_own = t_mcp + OWN_FROM * (t_ip - t_mcp);
+    // where it follows its own sweep alone: the web side of its first
+    // phalanx blends the index's sweep too.
+    let t_thumb_own = t_own(&sweeps[thumb]);
     let palm_skin = |v: usize| {
         let d = bindings.primary[v].index();
         let limit = if d == thumb {
@@ -455,16 +470,21 @@ pub fn smooth_thumb_weights(
         };
         bindings.to(v, d).is_some_and(|b| b.t() < limit)
     };
+    let mut in_zone = vec![false; n];
     let zone: Vec<u32> = (0..n)
         .filter(|&v| {
-            let reached = w[v][thumb] > 0.0 || adj[v].iter().any(|&u| w[u as usize][thumb] > 0.0);
+            let nbrs = welded.neighbours(v);
+            let reached = w[v][thumb] > 0.0 || nbrs.iter().any(|&u| w[u as usize][thumb] > 0.0);
             let short = bindings.to(v, thumb).is_none_or(|b| b.t() < t_thumb_own);
-            canon[v] as usize == v && !adj[v].is_empty() && palm_skin(v) && reached && short
+            canon[v] as usize == v && !nbrs.is_empty() && palm_skin(v) && reached && short
         })
         .map(|v| v as u32)
         .collect();
     if zone.is_empty() {
         return;
+    }
+    for &v in &zone {
+        in_zone[v as usize] = true;
     }
     let mut prev = w.clone();
     for _ in 0..steps {
@@ -473,81 +493,46 @@ pub fn smooth_thumb_weights(
         }
         for &v in &zone {
             let v = v as usize;
+            let nbrs = welded.neighbours(v);
             let mut mean = [0.0f32; 5];
-            for &u in &adj[v] {
+            for &u in nbrs {
                 for (m, x) in mean.iter_mut().zip(prev[u as usize]) {
                     *m += x;
                 }
             }
-            let k = 0.5 / adj[v].len() as f32;
+            let k = 0.5 / nbrs.len() as f32;
             for (x, m) in w[v].iter_mut().zip(mean) {
                 *x = 0.5 * *x + k * m;
             }
         }
     }
-    let mut in_zone = vec![false; n];
-    for &v in &zone {
-        in_zone[v as usize] = true;
-    }
-    // Rebuilt vertex by vertex; welded copies take their representative's.
-    let (old_items, old_offsets) = (
-        std::mem::take(&mut bindings.items),
-        std::mem::take(&mut bindings.offsets),
-    );
+    // Rebuilt vertex by vertex; welded copies take their representative's
+    // weights, and a sweep newly reached is bound as `bind` binds.
+    let old = std::mem::take(bindings);
     bindings.offsets.reserve(n + 1);
     bindings.offsets.push(0);
-    let mut follow = Vec::new();
+    bindings.primary.reserve(n);
     for v in 0..n {
-        let mine = &old_items[old_offsets[v] as usize..old_offsets[v + 1] as usize];
         let c = canon[v] as usize;
-        if !in_zone[c] {
-            bindings.items.extend_from_slice(mine);
+        if in_zone[c] {
+            let mine = old.of(v);
+            let primary = bindings.push_vertex(w[c], |k| {
+                match mine.iter().find(|b| b.sweep as usize == k) {
+                    Some(b) => (b.at, b.local),
+                    None => {
+                        let cand = bind_one(&sweeps[k].table, positions[v]);
+                        (cand.at, cand.local)
+                    }
+                }
+            });
+            bindings.primary.push(primary);
         } else {
-            let mut wv = w[c];
-            let sum: f32 = wv.iter().sum();
-            for x in &mut wv {
-                *x /= sum;
-                if *x < MIN_WEIGHT {
-                    *x = 0.0;
-                }
-            }
-            let sum: f32 = wv.iter().sum();
-            let mut primary = 0;
-            for (k, &x) in wv.iter().enumerate() {
-                if x > 0.0 {
-                    let (at, local) = match mine.iter().find(|b| b.sweep as usize == k) {
-                        Some(b) => (b.at, b.local),
-                        None => {
-                            let cand = bind_one(&sweeps[k].table, positions[v]);
-                            (cand.at, cand.local)
-                        }
-                    };
-                    bindings.items.push(Binding {
-                        sweep: k as u8,
-                        at,
-                        local,
-                        weight: x / sum,
-                    });
-                }
-                if x > wv[primary] {
-                    primary = k;
-                }
-            }
-            bindings.primary[v] = Digit::ALL[primary];
-        }
-        bindings.offsets.push(bindings.items.len() as u32);
-        let items = bindings.of(v);
-        let p = bindings.primary[v].index();
-        if items.len() > 1 {
-            if let Some(b) = items.iter().find(|b| b.sweep as usize == p) {
-                let f = twist_follow(&sweeps[p], b.t());
-                if f > 0.0 {
-                    follow.push((v as u32, f));
-                }
-            }
+            bindings.items.extend_from_slice(old.of(v));
+            bindings.offsets.push(bindings.items.len() as u32);
+            bindings.primary.push(old.primary[v]);
         }
     }
-    bindings.twist_follow = follow;
+    bindings.twist_follow = twist_follow_list(bindings, sweeps);
 }
 
 /// How far a neighbour's point turns for a relative twist `phi` (radians,

@@ -37,6 +37,8 @@
 
 use glam::{Vec3, Vec3A};
 
+use crate::geom::weld::WeldedMesh;
+
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::smoothstep;
@@ -116,51 +118,21 @@ pub struct Relax {
 }
 
 impl Relax {
-    /// Prepares the smoothing for a rest mesh (`canon`: each vertex's welded
+    /// Prepares the smoothing for a rest mesh (`welded`: its triangles and
+    /// neighbours over welded vertices; `canon`: each vertex's welded
     /// representative).
     #[must_use]
-    pub fn new(rest: &[Vec3], indices: &[u32], canon: &[u32], bindings: &Bindings) -> Relax {
+    pub fn new(rest: &[Vec3], welded: WeldedMesh, canon: &[u32], bindings: &Bindings) -> Relax {
         let n = rest.len();
-        // Degenerate triangles dropped, and a face given twice counted once.
-        let mut seen = std::collections::HashSet::new();
-        let tris: Vec<[u32; 3]> = indices
-            .chunks_exact(3)
-            .map(|t| [t[0], t[1], t[2]].map(|v| canon[v as usize]))
-            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
-            .filter(|t| {
-                let mut key = *t;
-                key.sort_unstable();
-                seen.insert(key)
-            })
-            .collect();
-        let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
-        let mut edges = 0.0f64;
-        let mut count = 0usize;
-        for t in &tris {
-            for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                if !adj[a as usize].contains(&b) {
-                    adj[a as usize].push(b);
-                    adj[b as usize].push(a);
-                    edges += f64::from((rest[a as usize] - rest[b as usize]).length());
-                    count += 1;
-                }
-            }
-        }
-        let mut nbr_start = Vec::with_capacity(n + 1);
-        let mut nbr = Vec::new();
-        nbr_start.push(0);
-        for list in &adj {
-            nbr.extend_from_slice(list);
-            nbr_start.push(nbr.len() as u32);
-        }
+        let WeldedMesh {
+            tris,
+            nbr_start,
+            nbr,
+            mean_edge,
+        } = welded;
         // A Laplacian step spreads a vertex over about one edge; `k` steps
         // over about √k edges.
-        let edge = if count == 0 {
-            REACH
-        } else {
-            (edges / count as f64) as f32
-        };
+        let edge = mean_edge.unwrap_or(REACH);
         let steps = ((REACH / edge.max(1e-6)).powi(2).round() as usize).clamp(1, 32);
         let frame: Vec<(u8, SweepPoint)> = (0..n)
             .map(|v| {
