@@ -112,6 +112,8 @@ pub struct Relax {
     /// Vertices the smoothing updates (the crumpled ones and `RINGS +
     /// steps` rings around them), and a mark per vertex.
     region: Vec<u32>,
+    /// Where each ring of `region` ends (ring 0: the crumpled vertices).
+    ring_end: Vec<usize>,
     mark: Vec<bool>,
     smooth: Vec<Vec3>,
     prev: Vec<Vec3>,
@@ -174,7 +176,9 @@ impl Relax {
                 ),
             })
             .collect();
-        edges.sort_unstable_by_key(|e| (e.a, e.b));
+        // In triangle order, so that the scan reads the normals in turn
+        // (nothing depends on the order: see `apply`).
+        edges.sort_unstable_by_key(|e| (e.left.min(e.right), e.a, e.b));
         let mut out = Relax {
             low: SLIVER * edge,
             normal: vec![Vec3A::ZERO; tris.len()],
@@ -193,6 +197,7 @@ impl Relax {
             spread: vec![0.0; n],
             before: vec![0.0; n],
             region: Vec::with_capacity(n),
+            ring_end: Vec::with_capacity(RINGS + steps + 1),
             mark: vec![false; n],
             smooth: vec![Vec3::ZERO; n],
             prev: vec![Vec3::ZERO; n],
@@ -206,7 +211,7 @@ impl Relax {
                 out.mark[v] = true;
             }
         }
-        out.smooth_region(rest);
+        out.smooth_region(rest, None);
         for i in 0..out.region.len() {
             let v = out.region[i] as usize;
             out.detail[v] = Vec3A::from(rest[v] - out.smooth[v]);
@@ -236,17 +241,27 @@ impl Relax {
     }
 
     /// Smooths `self.steps` Laplacian steps over `self.region` (the rest of
-    /// the mesh held), from `p` into `self.smooth`.
-    fn smooth_region(&mut self, p: &[Vec3]) {
+    /// the mesh held), from `p` into `self.smooth`. With `keep`, the region
+    /// was built ring by ring (`self.ring_end`) and only the smoothed
+    /// values of its rings up to `keep` are wanted: step `j` of `S` updates
+    /// the rings up to `keep + S − j` alone, all those values read, and
+    /// they come out the same as smoothing the whole region would make
+    /// them (a step reads one ring further out).
+    fn smooth_region(&mut self, p: &[Vec3], keep: Option<usize>) {
         for &v in &self.region {
             self.smooth[v as usize] = p[v as usize];
         }
+        let all = self.region.len();
         // Neighbours outside the region are read from `p`.
-        for _ in 0..self.steps {
-            for &v in &self.region {
+        for j in 1..=self.steps {
+            let (read, write) = keep.map_or((all, all), |k| {
+                let r = k + self.steps - j;
+                (self.ring_end[r + 1], self.ring_end[r])
+            });
+            for &v in &self.region[..read] {
                 self.prev[v as usize] = self.smooth[v as usize];
             }
-            for &v in &self.region {
+            for &v in &self.region[..write] {
                 let v = v as usize;
                 let (a, b) = (self.nbr_start[v] as usize, self.nbr_start[v + 1] as usize);
                 let mut sum = Vec3::ZERO;
@@ -314,6 +329,8 @@ impl Relax {
         // The rings around that the weight spreads over and the smoothing
         // reads.
         let mut ring = 0..self.region.len();
+        self.ring_end.clear();
+        self.ring_end.push(self.region.len());
         for _ in 0..RINGS + self.steps {
             let end = self.region.len();
             for i in ring.clone() {
@@ -328,16 +345,20 @@ impl Relax {
                 }
             }
             ring = end..self.region.len();
+            self.ring_end.push(self.region.len());
         }
         // The weight spread: `SPREAD` to the power of the distance in rings
         // times the weight, the most over the crumpled vertices within
         // `RINGS` (a max filter, each ring read from the one before: the
         // result does not depend on the order of the vertices).
+        // Only the rings within `RINGS` take any; they read one ring
+        // further out.
+        let (read, write) = (self.ring_end[RINGS + 1], self.ring_end[RINGS]);
         for _ in 0..RINGS {
-            for &v in &self.region {
+            for &v in &self.region[..read] {
                 self.before[v as usize] = self.spread[v as usize];
             }
-            for &v in &self.region {
+            for &v in &self.region[..write] {
                 let v = v as usize;
                 let (a, b) = (self.nbr_start[v] as usize, self.nbr_start[v + 1] as usize);
                 let near = self.nbr[a..b]
@@ -348,7 +369,7 @@ impl Relax {
                 self.spread[v] = self.before[v].max(SPREAD * near);
             }
         }
-        self.smooth_region(positions);
+        self.smooth_region(positions, Some(RINGS));
         for &v in &self.region {
             let v = v as usize;
             let w = self.spread[v];
