@@ -50,8 +50,8 @@ use glam::{Vec3, Vec3A};
 use crate::geom::weld::{boundary_loops, canonical};
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
-use crate::hand::stages::smoothstep;
 use crate::hand::stages::sweep::{Sweep, SweepPoint};
+use crate::hand::stages::{max_f, smoothstep};
 
 /// Push (by folding or the response) at which a vertex no longer takes a
 /// share of its piece's correction, metres.
@@ -371,7 +371,7 @@ impl Flesh {
             let free = 1.0 - smoothstep(pushed / (width * width));
             let more = free - self.free[v];
             if more != 0.0 {
-                let g = self.grad[v].dot(self.dir[v]).max(0.0) * more;
+                let g = max_f(self.grad[v].dot(self.dir[v]), 0.0) * more;
                 sh.add_to(&mut self.model, m, g);
                 self.free[v] = free;
                 changed = true;
@@ -401,7 +401,7 @@ impl Flesh {
         self.model.iter_mut().for_each(|x| *x = 0.0);
         for sh in &self.shares {
             let v = sh.vertex as usize;
-            let g = self.grad[v].dot(self.dir[v]).max(0.0) * self.free[v];
+            let g = max_f(self.grad[v].dot(self.dir[v]), 0.0) * self.free[v];
             sh.add_to(&mut self.model, m, g);
         }
     }

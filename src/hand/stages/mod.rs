@@ -23,6 +23,30 @@ pub mod palm;
 pub mod relax;
 pub mod sweep;
 
+/// The larger of `a` and `b`, neither NaN: `f32::max` where it runs per
+/// vertex. In WebAssembly `f32::max` is a call (its NaN rule is not that
+/// of wasm's own `max`); this is a compare and a select.
+#[inline]
+#[must_use]
+pub(crate) fn max_f(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The smaller of `a` and `b`, neither NaN (see [`max_f`]).
+#[inline]
+#[must_use]
+pub(crate) fn min_f(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 /// `3x² − 2x³` of `x` clamped to `[0, 1]`: a C¹ ease from 0 to 1.
 #[inline]
 #[must_use]

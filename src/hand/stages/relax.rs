@@ -41,8 +41,8 @@ use crate::geom::weld::WeldedMesh;
 
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
-use crate::hand::stages::smoothstep;
 use crate::hand::stages::sweep::SweepPoint;
+use crate::hand::stages::{max_f, min_f, smoothstep};
 
 /// Dot product of an edge's two triangle normals where its crumple weight
 /// starts to rise (a fold of about 72°).
@@ -289,11 +289,11 @@ impl Relax {
         }
         let height = |t: u32, n: Vec3A| {
             let [a, b, c] = self.tris[t as usize].map(|v| Vec3A::from(positions[v as usize]));
-            let longest = (b - a)
-                .length_squared()
-                .max((c - b).length_squared())
-                .max((a - c).length_squared());
-            n.length() / longest.sqrt().max(1e-12)
+            let longest = max_f(
+                max_f((b - a).length_squared(), (c - b).length_squared()),
+                (a - c).length_squared(),
+            );
+            n.length() / max_f(longest.sqrt(), 1e-12)
         };
         // The crumpled vertices start the region.
         self.region.clear();
@@ -310,7 +310,7 @@ impl Relax {
             if dot >= e.from * lengths {
                 continue;
             }
-            let trust = smoothstep(height(e.left, l).min(height(e.right, r)) / self.low);
+            let trust = smoothstep(min_f(height(e.left, l), height(e.right, r)) / self.low);
             let w = smoothstep((e.from - dot / lengths) / TURN_SPAN) * trust;
             if w > 0.0 {
                 for v in [e.a, e.b] {
@@ -319,7 +319,7 @@ impl Relax {
                         self.mark[v] = true;
                         self.region.push(v as u32);
                     }
-                    self.spread[v] = self.spread[v].max(w);
+                    self.spread[v] = max_f(self.spread[v], w);
                 }
             }
         }
@@ -365,8 +365,8 @@ impl Relax {
                     .iter()
                     .filter(|&&u| self.mark[u as usize])
                     .map(|&u| self.before[u as usize])
-                    .fold(0.0f32, f32::max);
-                self.spread[v] = self.before[v].max(SPREAD * near);
+                    .fold(0.0f32, max_f);
+                self.spread[v] = max_f(self.before[v], SPREAD * near);
             }
         }
         self.smooth_region(positions, Some(RINGS));
@@ -386,7 +386,7 @@ impl Relax {
             // smooths, and a twisted phalanx would lose its girth.
             let out = (m * Vec3::from(self.normal_at[v])).normalize_or_zero();
             let d = target - positions[v];
-            let moved = positions[v] + (d - out * out.dot(d).min(0.0)) * w;
+            let moved = positions[v] + (d - out * min_f(out.dot(d), 0.0)) * w;
             // Nor much nearer the sweep's axis: where the rest normal leans
             // along the digit (its base, a joint's flare), moving along the
             // skin can still take a twisted digit in.

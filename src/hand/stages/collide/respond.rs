@@ -12,7 +12,7 @@ use glam::Vec3;
 
 use super::{Collisions, MARGIN};
 use crate::hand::stages::fold::{soft_push_within, SOFT};
-use crate::hand::stages::smoothstep;
+use crate::hand::stages::{min_f, smoothstep};
 
 /// Soft zone (metres) of the push out of a held object: narrow, so that
 /// skin that touches the object stays on its surface instead of standing
@@ -172,7 +172,7 @@ impl Response {
                 for &(n, d0, point, limit, strength) in &active[..count] {
                     // The primitive's skin belongs on the side `n` points
                     // away from: its height there is `n·point − n·p`.
-                    let push = soft_push_within(d0 - n.dot(*p), soft).min(limit);
+                    let push = min_f(soft_push_within(d0 - n.dot(*p), soft), limit);
                     if push <= 0.0 {
                         continue;
                     }

@@ -51,8 +51,8 @@ use crate::hand::model::skeleton::Digit;
 use crate::hand::pipeline::Posed;
 use crate::hand::stages::binding::Bindings;
 use crate::hand::stages::fold::soft_push_within;
-use crate::hand::stages::smoothstep;
 use crate::hand::stages::sweep::{Sweep, SweepPoint, SweepTable};
+use crate::hand::stages::{max_f, min_f, smoothstep};
 
 /// Length of a map bin along the sweep, metres.
 const BIN: f32 = 0.0015;
@@ -333,11 +333,11 @@ impl Map {
         let (a, b) = self.ends[k];
         let (t0, t1, r) = self.spans[k];
         let ab = b - a;
-        let f = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+        let f = ((p - a).dot(ab) / max_f(ab.length_squared(), 1e-12)).clamp(0.0, 1.0);
         if (a + ab * f - p).length() - r > REACH {
             return None;
         }
-        let (lo, hi) = (t0.max(self.s0).min(1.0), t1.min(1.0));
+        let (lo, hi) = (min_f(max_f(t0, self.s0), 1.0), min_f(t1, 1.0));
         let mut t = (t0 + (t1 - t0) * f).clamp(lo, hi);
         for _ in 0..STEPS {
             // Only the sweep's direction and origin: the frame's other
@@ -357,9 +357,9 @@ impl Map {
         // goes on to close), the point belongs to the next one: how far,
         // from the end planes themselves (continuous in `p`).
         let [(o0, z0), (o1, z1)] = self.span_planes[k];
-        let mut past = (-(p - o0).dot(z0)).max(0.0);
+        let mut past = max_f(-(p - o0).dot(z0), 0.0);
         if hi < 1.0 {
-            past = past.max((p - o1).dot(z1));
+            past = max_f(past, (p - o1).dot(z1));
         }
         Some(Place {
             s: extended(t, z, self.length),
@@ -786,15 +786,16 @@ impl SkinContact {
     fn bound_chunks(&mut self, positions: &[Vec3]) {
         let chunks = self.owned.iter().flat_map(|list| list.chunks(CHUNK));
         for (vs, bound) in chunks.zip(&mut self.chunk_bounds) {
-            let (lo, hi) = vs.iter().map(|&v| positions[v as usize]).fold(
-                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            // Vec3A: its min and max are single instructions in wasm.
+            let (lo, hi) = vs.iter().map(|&v| Vec3A::from(positions[v as usize])).fold(
+                (Vec3A::splat(f32::INFINITY), Vec3A::splat(f32::NEG_INFINITY)),
                 |(lo, hi), p| (lo.min(p), hi.max(p)),
             );
-            let c = (lo + hi) * 0.5;
+            let c = Vec3::from((lo + hi) * 0.5);
             let r2 = vs
                 .iter()
                 .map(|&v| (positions[v as usize] - c).length_squared())
-                .fold(0.0f32, f32::max);
+                .fold(0.0f32, max_f);
             *bound = (c, r2.sqrt());
         }
     }
@@ -854,7 +855,7 @@ impl SkinContact {
                                 // [`CORE`] of the radius), where `θ` and the way out
                                 // swing round for the least move of the point.
                                 let amount = soft_push_within(-part * depth - CLEAR, soft)
-                                    * known.min(1.0)
+                                    * min_f(known, 1.0)
                                     * pl.fade
                                     * smoothstep(pl.d / (CORE * r));
                                 if amount > 0.0 {
