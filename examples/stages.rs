@@ -40,12 +40,15 @@ fn main() {
     let hands_named = ["default", "webxr", "default-fit", "webxr-fit"];
     let mut which = picked(&hands_named);
     // Mesh files (.obj, .stl) named on the command line, with a fitted
-    // skeleton.
+    // skeleton, or the default hand at a resolution (`default30000`).
     let files: Vec<String> = args
         .iter()
         .filter(|a| {
             let l = a.to_ascii_lowercase();
-            l.ends_with(".obj") || l.ends_with(".stl")
+            let resolution = l
+                .strip_prefix("default")
+                .is_some_and(|r| r.parse::<u32>().is_ok());
+            l.ends_with(".obj") || l.ends_with(".stl") || resolution
         })
         .cloned()
         .collect();

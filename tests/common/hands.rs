@@ -18,7 +18,8 @@ pub fn webxr() -> Hand {
     Hand::from_glb(&bytes).expect("the WebXR hand loads")
 }
 
-/// `"webxr"` or (anything else) the default right hand at 7,500 vertices;
+/// `"webxr"`, `"default<N>"` (the default right hand at resolution `N`)
+/// or (anything else) the default right hand at 7,500 vertices;
 /// with `-fit` after the name, the same mesh with the skeleton found from
 /// the mesh alone ([`Hand::fit_skeleton`]) instead of its own. A path
 /// ending in `.obj` or `.stl` loads that mesh with a fitted skeleton.
@@ -33,8 +34,13 @@ pub fn load(which: &str) -> Hand {
         };
         return hand.unwrap_or_else(|e| panic!("{which}: {e}"));
     }
+    let resolution = which
+        .strip_prefix("default")
+        .and_then(|r| r.trim_end_matches("-fit").parse::<u32>().ok());
     let own = if which.starts_with("webxr") {
         webxr()
+    } else if let Some(r) = resolution {
+        Hand::default_hand(Side::Right, r).expect("the default hand")
     } else {
         Hand::default_hand(Side::Right, 7500).expect("the default hand")
     };

@@ -68,6 +68,16 @@ pub const SPREAD: f32 = 0.6;
 /// width of a crumple.
 pub const REACH: f32 = 0.005;
 
+/// The most Laplacian steps the smoothing takes: a mesh finer than
+/// `REACH / √MAX_STEPS` (1.8 mm) an edge is smoothed over less than
+/// [`REACH`]. The steps, and the rings the region spans, grow as the
+/// square of the resolution: at 32 the 116k-vertex default hand's fist
+/// spent 50 of its 70 ms here. At 8, 30 ms, and fewer pairs left at fist,
+/// victory, pinch and the grasp (29k vertices: 343 against 369; 116k:
+/// 2,666 against 3,027; 4 steps: 365 and 2,689). The 7.5k default and the
+/// WebXR hands take 3 steps or fewer either way.
+pub const MAX_STEPS: usize = 8;
+
 /// The most of its distance from its sweep's axis the smoothing takes off
 /// a vertex: a pleat standing out comes in a little, a twisted digit does
 /// not thin.
@@ -135,7 +145,7 @@ impl Relax {
         // A Laplacian step spreads a vertex over about one edge; `k` steps
         // over about √k edges.
         let edge = mean_edge.unwrap_or(REACH);
-        let steps = ((REACH / edge.max(1e-6)).powi(2).round() as usize).clamp(1, 32);
+        let steps = ((REACH / edge.max(1e-6)).powi(2).round() as usize).clamp(1, MAX_STEPS);
         let frame: Vec<(u8, SweepPoint)> = (0..n)
             .map(|v| {
                 let k = bindings.primary[v].index();
