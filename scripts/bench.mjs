@@ -119,8 +119,9 @@ const q = (xs, p) => {
 };
 const stats = (xs) => ({ median: q(xs, 0.5), p10: q(xs, 0.1), p90: q(xs, 0.9), n: xs.length });
 
+/** Every stage after the sweeps on or off (the palm surface, folding, the response, the flesh, the smoothing). */
 function setOptions(hand, on) {
-  for (const o of ['palmSurface', 'foldAtJoints', 'resolveCollisions']) hand.setOption(o, on);
+  for (const o of ['palmSurface', 'foldAtJoints', 'resolveCollisions', 'keepVolume', 'relaxCrumples']) hand.setOption(o, on);
 }
 
 const VARIANTS = {
@@ -159,6 +160,41 @@ function benchMesh(label, make) {
   const n = hand.vertexCount;
   hand.free();
   return { label, vertices: n, setupMs: setup, ...Object.fromEntries(Object.entries(times).map(([k, t]) => [k, stats(t)])) };
+}
+
+/**
+ * A held pose, every feature on: `fist` (the preset) or `grasp` (a 35 mm ball
+ * over the palm's middle, grasped), as a still frame costs when an app redraws
+ * it. ROUNDS rounds of CONTACT_UPDATES updates after a warm-up round.
+ */
+const CONTACT_UPDATES = 100;
+function contactPose(make, pose) {
+  const hand = make();
+  setOptions(hand, true);
+  if (pose === 'grasp') {
+    hand.setPreset('flat');
+    hand.update();
+    const palm = hand.palmSurfaceDebug();
+    const s = palm.samples;
+    const mid = Math.floor(s / 2) * s + Math.floor(s / 2);
+    const p = Array.from(palm.surface.subarray(3 * mid, 3 * mid + 3));
+    const n = Array.from(palm.normals.subarray(3 * mid, 3 * mid + 3));
+    const r = 0.035;
+    hand.grasp(hand.addSphere(p.map((x, j) => x + n[j] * (r + 0.004)), r));
+  } else {
+    hand.setPreset(pose);
+  }
+  const times = [];
+  for (let r = 0; r < ROUNDS + 1; r++) {
+    for (let i = 0; i < CONTACT_UPDATES; i++) {
+      const a = performance.now();
+      hand.update();
+      const dt = performance.now() - a;
+      if (r > 0) times.push(dt);
+    }
+  }
+  hand.free();
+  return stats(times);
 }
 
 function setupCosts() {
@@ -229,6 +265,7 @@ const meshes = [
   ...(QUICK ? [] : [['default hand', () => Hand.default({ resolution: 120000 })]]),
 ];
 
+const us = (s) => `${(s.median * 1000).toFixed(0)} µs (${(s.p10 * 1000).toFixed(0)}–${(s.p90 * 1000).toFixed(0)})`;
 const results = [];
 for (const [label, make] of meshes) {
   const r = benchMesh(label, make);
@@ -238,11 +275,16 @@ for (const [label, make] of meshes) {
       `LBS ${(r.lbs.median * 1000).toFixed(0)} µs, three.js ${(r.three.median * 1000).toFixed(0)} µs`,
   );
 }
+const contactMeshes = meshes.slice(0, 2);
+const contacts = contactMeshes.map(([label, make]) => ({
+  label,
+  ...Object.fromEntries(['flat', 'fist', 'grasp'].map((p) => [p, contactPose(make, p)])),
+}));
+for (const c of contacts) console.log(`${c.label} held: flat ${us(c.flat)}, fist ${us(c.fist)}, grasp ${us(c.grasp)}`);
 const setup = setupCosts();
 const wasm = readFileSync(join(ROOT, 'pkg', 'sweephand_wasm_bg.wasm'));
 const page = QUICK ? null : await firstFrame();
 
-const us = (s) => `${(s.median * 1000).toFixed(0)} µs (${(s.p10 * 1000).toFixed(0)}–${(s.p90 * 1000).toFixed(0)})`;
 const ratio = (a, b) => (a.median / b.median).toFixed(2);
 const mid = results.find((r) => r.vertices > 5000 && r.vertices < 10000);
 const big = results.at(-1);
@@ -262,9 +304,17 @@ const lines = [
   '| --- | --- | --- | --- | --- | --- | --- | --- |',
   ...results.map((r) => `| ${r.label} | ${r.vertices.toLocaleString('en')} | ${us(r.all)} | ${us(r.sweeps)} | ${us(r.lbs)} | ${us(r.three)} | ${ratio(r.all, r.three)} | ${ratio(r.sweeps, r.lbs)} |`),
   '',
-  `*every feature*: control sweeps, the palm-control surface and palm lines, folding at joints, collision detection and response, normals. *sweeps only*: sweeps and blending, normals. *own LBS*: \`hand.setMethod('lbs')\` (the skeleton, LBS, contacts found but not resolved, normals). *three.js*: \`SkinnedMesh.applyBoneTransform\` on every vertex after \`updateMatrixWorld\` and \`skeleton.update()\`, with the same weights (\`hand.skinWeights()\`), positions only.`,
+  `*every feature*: control sweeps, the palm-control surface and palm lines, folding at joints, collision detection and response, the flesh's volume given back, crumpled skin smoothed, normals. *sweeps only*: sweeps and blending, normals (every later stage off: palm surface, folding, response, flesh, smoothing). *own LBS*: \`hand.setMethod('lbs')\` (the skeleton, LBS, contacts found but not resolved, normals). *three.js*: \`SkinnedMesh.applyBoneTransform\` on every vertex after \`updateMatrixWorld\` and \`skeleton.update()\`, with the same weights (\`hand.skinWeights()\`), positions only.`,
   '',
   `Growth: the ${big.vertices.toLocaleString('en')}-vertex hand costs ${ratio(big.all, mid.all)}× the ${mid.vertices.toLocaleString('en')}-vertex one (every feature; ${(big.vertices / mid.vertices).toFixed(1)}× the vertices).`,
+  '',
+  '## Held contact poses, wasm in Node',
+  '',
+  `Every feature on, the pose held and updated ${CONTACT_UPDATES} times a round (${ROUNDS} rounds after a warm-up): *fist* the preset, *grasp* a 35 mm ball over the palm's middle, grasped. Issue 16's target: at most 0.6 ms at the fist and at the grasp on the default hand.`,
+  '',
+  '| mesh | flat | fist | grasp |',
+  '| --- | --- | --- | --- |',
+  ...contacts.map((c) => `| ${c.label} | ${us(c.flat)} | ${us(c.fist)} | ${us(c.grasp)} |`),
   '',
   '## Set-up',
   '',
