@@ -20,6 +20,8 @@ before(async () => {
 after(() => rmSync(dir, { recursive: true, force: true }));
 
 const run = (...args) => spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8' });
+/** Why a run did not exit 0: its exit code or the signal that ended it, and its stderr. */
+const why = (r) => `exit ${r.status}${r.signal ? `, killed by ${r.signal}` : ''}${r.error ? `, ${r.error.message}` : ''}: ${r.stderr}`;
 
 test('--version prints the version; --name=value works like --name value', () => {
   const r = run('--version');
@@ -76,7 +78,7 @@ test('poses by preset, state string and JSON file, and writes valid glb files', 
   for (const [k, args] of cases.entries()) {
     const out = join(dir, `out${k}.glb`);
     const r = run(...args, '-o', out);
-    assert.equal(r.status, 0, `${args.join(' ')}: ${r.stderr}`);
+    assert.equal(r.status, 0, `${args.join(' ')}: ${why(r)}`);
     const bytes = new Uint8Array(readFileSync(out));
     const report = await validator.validateBytes(bytes);
     assert.equal(report.issues.numErrors + report.issues.numWarnings, 0, args.join(' '));
@@ -107,7 +109,7 @@ test('--hand takes an .obj or .stl and finds its skeleton', async () => {
   for (const file of ['scan.obj', 'scan.stl']) {
     const out = join(dir, `${file}.glb`);
     const r = run('--hand', join(dir, file), '--preset', 'fist', '--skinned', '-o', out);
-    assert.equal(r.status, 0, `${file}: ${r.stderr}`);
+    assert.equal(r.status, 0, `${file}: ${why(r)}`);
     const report = await validator.validateBytes(new Uint8Array(readFileSync(out)));
     assert.equal(report.issues.numErrors + report.issues.numWarnings, 0, file);
   }
@@ -121,7 +123,7 @@ test('--skinned=false writes no skin, --skinned=true one', () => {
   for (const [flag, skinned] of [['--skinned=false', false], ['--skinned=no', false], ['--skinned=true', true], ['--skinned', true]]) {
     const out = join(dir, `flag-${flag.replace(/\W/g, '')}.glb`);
     const r = run('--preset', 'fist', flag, '-o', out);
-    assert.equal(r.status, 0, `${flag}: ${r.stderr}`);
+    assert.equal(r.status, 0, `${flag}: ${why(r)}`);
     const glb = readFileSync(out);
     const json = JSON.parse(glb.subarray(20, 20 + glb.readUInt32LE(12)).toString());
     assert.equal('skins' in json, skinned, flag);
