@@ -35,7 +35,7 @@ fn the_rest_pose_moves_nothing() {
 /// those poses' pairs of triangles cross, no pose gains more than one, and
 /// every segment keeps its volume within 3 %. Measured (pairs without →
 /// with, fist, thumbs-up, victory): default 1 → 2, 1 → 2, 38 → 11
-/// (40 → 15); WebXR 32 → 6, 35 → 6, 11 → 3 (78 → 15). (Per pose it was at
+/// (40 → 15); WebXR 31 → 6, 33 → 6, 11 → 3 (75 → 15). (Per pose it was at
 /// most 60 % until the thumb's weights were smoothed at binding: that
 /// takes nearly all of the default fist's crumples before this stage,
 /// 25 → 10 before, 1 → 2 now: on skin that clean, it adds one.)
